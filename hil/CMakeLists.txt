@@ -3,6 +3,7 @@
 # them. See docs/hil.md.
 add_library(hil STATIC
   bus.cpp
+  child_process.cpp
   controller_loop.cpp
   controller_node.cpp
   csv.cpp
@@ -14,6 +15,7 @@ add_library(hil STATIC
   plant_loop.cpp
   plant_node.cpp
   program.cpp
+  reference_input.cpp
   record_log.cpp
   shutdown.cpp
   summary.cpp)
@@ -24,7 +26,7 @@ target_include_directories(hil PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil PUBLIC control plant can rt rt_alloc_counter nlohmann_json::nlohmann_json)
 # TEMPORARY until sim/ lands on main: the scenario glue needs sim.
 if(TARGET sim)
-  target_sources(hil PRIVATE scenario_nodes.cpp)
+  target_sources(hil PRIVATE launcher.cpp run_join.cpp scenario_nodes.cpp)
   target_link_libraries(hil PUBLIC sim)
 endif()
 adrc_target_defaults(hil)

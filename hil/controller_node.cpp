@@ -104,8 +104,10 @@ FrameOutcome ControllerNode::on_sample(const bench::ImuSample& s, const RxTime& 
   if (d.run_controller) {
     if (d.reset_controller) {
       controller_.reset();
+      if (reference_override_) controller_.set_reference_profile(reference_);
       arm_index_ = checked_.index;
     }
+    read_reference_input();
     const control::Quat q(s.q_WB[0], s.q_WB[1], s.q_WB[2], s.q_WB[3]);
     const control::Vec3 w(s.w_WB_B_rad_s[0], s.w_WB_B_rad_s[1], s.w_WB_B_rad_s[2]);
     out_ = controller_.step(checked_.index - arm_index_, q, w);
@@ -160,6 +162,21 @@ void ControllerNode::stop(std::int64_t now_ns, TxBatch& tx, ControllerRecord& re
   time_ = RxTime{0, now_ns, now_ns};
   checked_ = CheckedSample{};
   fill_record(ControllerEvent::stop, rec);
+}
+
+void ControllerNode::read_reference_input() noexcept {
+  if (reference_input_ == nullptr) return;
+  bool fresh = false;
+  const ReferenceCommand& cmd = reference_input_->read_ref(&fresh);
+  if (!fresh) return;
+  const control::ReferenceProfile profile = to_profile(cmd);
+  if (controller_.set_reference_profile(profile) == control::ProfileStatus::accepted) {
+    reference_ = profile;
+    reference_override_ = true;
+    ++counters_.references_accepted;
+  } else {
+    ++counters_.references_rejected;
+  }
 }
 
 void ControllerNode::append_command(std::uint32_t counter, std::int64_t now_ns,

@@ -32,6 +32,7 @@
 #include "hil/frame_io.hpp"
 #include "hil/imu_check.hpp"
 #include "hil/records.hpp"
+#include "hil/reference_input.hpp"
 
 namespace adrc::hil {
 
@@ -71,12 +72,19 @@ struct ControllerNodeCounters {
   std::uint64_t arming_status_sent = 0;
   std::uint64_t node_status_sent = 0;
   std::uint64_t records = 0;
+  std::uint64_t references_accepted = 0;  // new values from the reference mailbox
+  std::uint64_t references_rejected = 0;  // ... that the reference generator refused
 };
 
 class ControllerNode {
  public:
   // start_ns: the node's start on the caller's monotonic clock (uptime, first housekeeping).
   ControllerNode(const ControllerNodeConfig& config, std::int64_t start_ns);
+
+  // The reference input read before every law step (hil/reference_input.hpp); the mailbox must
+  // outlive the node. Without one the scenario's reference runs unchanged. Not RT-safe (set it
+  // before the loop starts).
+  void set_reference_input(ReferenceMailbox* mailbox) noexcept { reference_input_ = mailbox; }
 
   // One received frame. Appends what must be sent now to `tx`; for a sample or duplicate fills
   // `rec` (the caller sets rec.sent_ns and the timing once it has sent). RT-safe.
@@ -116,6 +124,7 @@ class ControllerNode {
   void append_arming(std::int64_t now_ns, TxBatch& tx) noexcept;
   void append_node_status(std::int64_t now_ns, std::uint8_t mode, TxBatch& tx) noexcept;
   void fill_record(ControllerEvent event, ControllerRecord& rec) noexcept;
+  void read_reference_input() noexcept;
 
   ControllerNodeConfig config_;
   control::AttitudeController controller_;
@@ -124,6 +133,9 @@ class ControllerNode {
   can::bench::ImuPairer pairer_;
   RxDispatcher rx_;
   DronecanSender dronecan_;
+  ReferenceMailbox* reference_input_ = nullptr;
+  bool reference_override_ = false;  // a reference came through the input (kept over re-arms)
+  control::ReferenceProfile reference_;
   std::int64_t start_ns_;
   std::int64_t arming_period_ns_;
   std::int64_t node_status_period_ns_;

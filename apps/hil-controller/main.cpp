@@ -46,6 +46,9 @@ int run(const Options& o, const adrc::sim::ScenarioConfig& scenario) {
   adrc::rt::SpscQueue<hil::ControllerRecord> queue(8192);
   hil::RecordDrain<hil::ControllerRecord> drain(queue, {&csv});
   hil::ControllerNode node(cfg, adrc::rt::monotonic_now_ns());
+  // The reference input (DDS writes it in the next issue); it starts with the scenario's.
+  hil::ReferenceMailbox reference(hil::to_command(cfg.controller.reference));
+  node.set_reference_input(&reference);
   hil::ControllerLoopConfig loop_cfg;
   loop_cfg.period_ns = static_cast<std::int64_t>(std::llround(cfg.controller.period_s * 1e9));
   loop_cfg.warmup_samples = o.warmup;

@@ -17,3 +17,10 @@ add_executable(test_hil_loops_vcan test_loops_vcan.cpp)
 target_link_libraries(test_hil_loops_vcan PRIVATE hil adrc_can_test_support GTest::gtest_main)
 adrc_target_defaults(test_hil_loops_vcan)
 adrc_gtest(test_hil_loops_vcan LABELS vcan PROPERTIES RUN_SERIAL TRUE)
+
+# Shared by the process tests in tests/apps/hil-*: program arguments, candump observer, logs.
+add_library(adrc_hil_process_support STATIC process_support.cpp)
+target_include_directories(adrc_hil_process_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(adrc_hil_process_support PUBLIC hil adrc_can_test_support GTest::gtest)
+target_compile_definitions(adrc_hil_process_support PRIVATE ADRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+adrc_target_defaults(adrc_hil_process_support)

@@ -208,6 +208,36 @@ TEST(ControllerNode, InLockstepNoUnaskedCommandGoesOut) {
   EXPECT_EQ(commands, 0u);
 }
 
+TEST(ControllerNode, ReferenceInputTakesEffectAtTheNextSampleAndSurvivesARearm) {
+  ControllerNodeConfig cfg = test::controller_config();
+  cfg.failsafe.rearm_valid_samples = 1;
+  cfg.failsafe.rearm_ramp_samples = 0;
+  Harness h(cfg);
+  ReferenceMailbox input(to_command(cfg.controller.reference));
+  h.node.set_reference_input(&input);
+  for (std::uint32_t k = 0; k < 10; ++k) h.sample(k, k * kMs);
+  EXPECT_EQ(h.node.counters().references_accepted, 0u);  // the initial value is not new
+  EXPECT_NE(h.rec.w_d_D[2], 0.3);
+  input.write(to_command(control::ReferenceProfile::constant_rate(control::Vec3(0.1, 0.2, 0.3)), 1));
+  h.sample(10, 10 * kMs);
+  EXPECT_EQ(h.rec.w_d_D, (Vec3d{0.1, 0.2, 0.3}));
+  EXPECT_EQ(h.node.counters().references_accepted, 1u);
+  // An invalid profile (a non-finite rate) is refused; the last one stays.
+  control::ReferenceProfile bad = control::ReferenceProfile::constant_rate(control::Vec3(0, 0, 0));
+  bad.constant_rate_D_rad_s(0) = std::nan("");
+  input.write(to_command(bad, 2));
+  h.sample(11, 11 * kMs);
+  EXPECT_EQ(h.node.counters().references_rejected, 1u);
+  EXPECT_EQ(h.rec.w_d_D, (Vec3d{0.1, 0.2, 0.3}));
+  // A failsafe and re-arm reset the controller, but keep the reference it was given.
+  TxBatch tx;
+  ControllerRecord rec;
+  ASSERT_TRUE(h.node.on_idle(100 * kMs, tx, rec));
+  h.sample(12, 101 * kMs);
+  EXPECT_EQ(h.rec.step_index, 0u);
+  EXPECT_EQ(h.rec.w_d_D, (Vec3d{0.1, 0.2, 0.3}));
+}
+
 TEST(ControllerNode, StopSendsZeroDisarmAndOffline) {
   for (bool esc : {false, true}) {
     Harness h(test::controller_config(esc));

@@ -1,0 +1,49 @@
+// hil-run SCENARIO [--can IFACE] [--mode realtime|lockstep] [--out DIR] [...]: the launcher. Starts
+// hil-plant and hil-controller on one bus for a scenario, waits for the end, stops both cleanly and
+// gathers both logs, summaries and the run's metrics in DIR (hil/launcher.hpp, docs/hil.md).
+// scripts/hil is the same with the build tree found for you.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <string>
+
+#include "hil/launcher.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Runs a scenario on a CAN bus with both HIL processes: starts hil-plant, then "
+      "hil-controller, waits until the plant has run the scenario (its duration on the wall "
+      "clock in realtime, every sample in lockstep), stops the controller with SIGTERM (zero "
+      "command and disarm on the bus), checks both exit codes, joins the two logs into "
+      "DIR/log.csv (hil-sim's format) and writes DIR/metrics.json with sim's metrics. Works on "
+      "vcan (scripts/vcan-sandbox -- scripts/hil ...) and on a real interface.",
+      "hil-run"};
+  adrc::hil::LaunchConfig c;
+  c.plant_exe = HIL_PLANT_EXE;
+  c.controller_exe = HIL_CONTROLLER_EXE;
+  c.out_dir = "hil-run";
+  app.add_option("SCENARIO", c.scenario, "scenario file (YAML), e.g. scenarios/paper.yaml")
+      ->required();
+  app.add_option("--can", c.iface, "CAN interface")->capture_default_str();
+  app.add_option("--mode", c.mode, "realtime (wall clock) or lockstep (sample by sample)")
+      ->check(CLI::IsMember({"realtime", "lockstep"}))
+      ->capture_default_str();
+  app.add_option("--out,-o", c.out_dir, "run folder (created)")->capture_default_str();
+  app.add_option("--actuation", c.actuation, "override the scenario's actuation")
+      ->check(CLI::IsMember({"esc", "torque"}));
+  app.add_flag("--fd", c.fd, "CAN FD bench frames (the interface must be FD capable)");
+  app.add_option("--set", c.overrides, "override a scenario value, PATH=VALUE (repeatable)");
+  app.add_option("--plant-arg", c.plant_args, "an extra argument for hil-plant (repeatable)")
+      ->allow_extra_args(false);
+  app.add_option("--controller-arg", c.controller_args,
+                 "an extra argument for hil-controller (repeatable)")
+      ->allow_extra_args(false);
+  app.add_option("--timeout", c.timeout_s,
+                 "give up if the plant has not finished after this many seconds (default: "
+                 "duration + 60 s in realtime, 20 x duration + 60 s in lockstep)");
+  app.add_option("--plant-exe", c.plant_exe, "the hil-plant program")->capture_default_str();
+  app.add_option("--controller-exe", c.controller_exe, "the hil-controller program")
+      ->capture_default_str();
+  app.add_flag("--quiet,-q", c.quiet, "print only errors");
+  CLI11_PARSE(app, argc, argv);
+  return adrc::hil::launch(c, stdout, stderr);
+}

@@ -1,0 +1,12 @@
+# hil-plant as a process with hil-controller on a vcan bus, candump observing (labels vcan,
+# process).
+if(NOT TARGET hil-plant)  # TEMPORARY until sim/ lands on main
+  return()
+endif()
+add_executable(test_hil_plant test_hil_plant.cpp)
+target_link_libraries(test_hil_plant PRIVATE adrc_hil_process_support GTest::gtest_main)
+target_compile_definitions(test_hil_plant PRIVATE
+  HIL_CONTROLLER_EXE="$<TARGET_FILE:hil-controller>" HIL_PLANT_EXE="$<TARGET_FILE:hil-plant>")
+add_dependencies(test_hil_plant hil-controller hil-plant)
+adrc_target_defaults(test_hil_plant)
+adrc_gtest(test_hil_plant LABELS vcan process PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)

@@ -1,0 +1,19 @@
+# hil-run with the real hil-plant and hil-controller on a vcan bus (labels vcan, process), and its
+# usage without a bus (process). Run the vcan ones through scripts/vcan-sandbox.
+if(NOT TARGET hil-run)  # TEMPORARY until sim/ lands on main
+  return()
+endif()
+add_executable(test_hil_run test_hil_run.cpp)
+target_link_libraries(test_hil_run PRIVATE adrc_hil_process_support GTest::gtest_main)
+target_compile_definitions(test_hil_run PRIVATE HIL_RUN_EXE="$<TARGET_FILE:hil-run>"
+                                                HIL_SIM_EXE="$<TARGET_FILE:hil-sim>")
+add_dependencies(test_hil_run hil-run hil-plant hil-controller hil-sim)
+adrc_target_defaults(test_hil_run)
+adrc_gtest(test_hil_run LABELS vcan process PROPERTIES RUN_SERIAL TRUE TIMEOUT 1800)
+
+add_executable(test_hil_run_usage test_hil_run_usage.cpp)
+target_link_libraries(test_hil_run_usage PRIVATE adrc_hil_process_support GTest::gtest_main)
+target_compile_definitions(test_hil_run_usage PRIVATE HIL_RUN_EXE="$<TARGET_FILE:hil-run>")
+add_dependencies(test_hil_run_usage hil-run hil-plant hil-controller)
+adrc_target_defaults(test_hil_run_usage)
+adrc_gtest(test_hil_run_usage LABELS process)

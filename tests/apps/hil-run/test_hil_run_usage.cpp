@@ -1,0 +1,43 @@
+// hil-run without a bus (label process): --help, bad arguments, a missing interface.
+#include <gtest/gtest.h>
+
+#include <csignal>
+
+#include "process_support.hpp"
+
+namespace adrc::hil {
+namespace {
+
+int run(const std::vector<std::string>& argv, const std::filesystem::path& log) {
+  ChildProcess p(argv, log.string());
+  const std::optional<int> code = p.wait_for(std::chrono::seconds(60));
+  if (!code) {
+    p.signal(SIGKILL);
+    p.wait_for(std::chrono::seconds(5));
+    ADD_FAILURE() << argv[0] << " did not finish";
+    return -1;
+  }
+  return *code;
+}
+
+TEST(HilRunUsage, HelpBadArgumentsAndAMissingInterface) {
+  const auto dir = test::scratch_dir("usage");
+  EXPECT_EQ(run({HIL_RUN_EXE, "--help"}, dir / "help.log"), 0);
+  EXPECT_NE(test::read_text(dir / "help.log").find("--mode"), std::string::npos);
+  EXPECT_NE(run({HIL_RUN_EXE, test::scenario_file("paper"), "--mode", "fast"}, dir / "mode.log"),
+            0);
+  EXPECT_EQ(run({HIL_RUN_EXE, (dir / "none.yaml").string(), "--out", (dir / "x").string()},
+                dir / "none.log"),
+            2);
+  EXPECT_NE(test::read_text(dir / "none.log").find("none.yaml"), std::string::npos);
+  // An interface that does not exist: both programs fail with the socket's message, status 1.
+  EXPECT_EQ(run({HIL_RUN_EXE, test::scenario_file("paper"), "--can", "nosuchcan0", "--out",
+                 (dir / "run").string(), "--set", "duration_s=1"},
+                dir / "nosuch.log"),
+            1);
+  const std::string plant_log = test::read_text(dir / "run" / "plant.log");
+  EXPECT_NE(plant_log.find("hil-plant: error:"), std::string::npos) << plant_log;
+}
+
+}  // namespace
+}  // namespace adrc::hil
