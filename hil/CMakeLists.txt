@@ -11,22 +11,21 @@ add_library(hil STATIC
   failsafe.cpp
   frame_io.cpp
   imu_check.cpp
+  launcher.cpp
   loopback.cpp
   plant_loop.cpp
   plant_node.cpp
   program.cpp
-  reference_input.cpp
   record_log.cpp
+  reference_input.cpp
+  run_join.cpp
+  scenario_nodes.cpp
   shutdown.cpp
   summary.cpp)
 find_package(nlohmann_json 3.10 REQUIRED)
 target_include_directories(hil PUBLIC ${PROJECT_SOURCE_DIR})
 # The RT loops count their own heap allocations after the warm-up (rt/alloc_counter.hpp), so
 # whatever links hil links the counting operator new as well.
-target_link_libraries(hil PUBLIC control plant can rt rt_alloc_counter nlohmann_json::nlohmann_json)
-# TEMPORARY until sim/ lands on main: the scenario glue needs sim.
-if(TARGET sim)
-  target_sources(hil PRIVATE launcher.cpp run_join.cpp scenario_nodes.cpp)
-  target_link_libraries(hil PUBLIC sim)
-endif()
+target_link_libraries(hil PUBLIC control plant can rt sim rt_alloc_counter
+                                  nlohmann_json::nlohmann_json)
 adrc_target_defaults(hil)

@@ -1,6 +1,7 @@
 // The controller's real-time loop body: driven by IMU frames, as a flight controller is driven by
 // its gyro. It waits on the socket with a deadline (rt::EventTimer at the IMU period, half a
-// period of slack; never longer than `max_wait_ns`, so a stop request is seen), hands every frame
+// period of slack, in realtime; never longer than `max_wait_ns`, so a stop request is seen, nor
+// past the next housekeeping frame), hands every frame
 // to the ControllerNode, sends what the node appended in the same cycle (the command first, then
 // any due ArmingStatus / NodeStatus), stamps the record with the send time and pushes it into the
 // SPSC queue. On a stop request it sends the node's stop frames (zero command, ArmingStatus 0,
@@ -29,6 +30,9 @@ struct ControllerLoopConfig {
   std::int64_t period_ns = 1'000'000;  // the IMU period
   std::uint64_t warmup_samples = 100;  // then allocations are counted
   std::int64_t max_wait_ns = 50'000'000;
+  // Lockstep: samples come as fast as the plant steps, not at the period: no period deadline
+  // (no timeouts counted), only housekeeping and max_wait_ns end a wait.
+  bool lockstep = false;
 };
 
 struct ControllerLoopResult {

@@ -71,7 +71,7 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
     std::fprintf(err, "hil-run: error: %s\n", e.what());
     return 2;
   }
-  const double timeout_s = c.timeout_s > 0.0 ? c.timeout_s
+  const double timeout_s = c.timeout_s > 0.0      ? c.timeout_s
                            : c.mode == "lockstep" ? 60.0 + 20.0 * scenario.duration_s
                                                   : 60.0 + scenario.duration_s;
   ShutdownSignals signals;  // the children get a clean mask (ChildProcess)
@@ -88,7 +88,8 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
     return 1;
   }
   if (!c.quiet) {
-    std::fprintf(out, "hil-run: %s (%s) on %s, %s, %s actuation%s: plant pid %d, controller pid %d\n",
+    std::fprintf(out,
+                 "hil-run: %s (%s) on %s, %s, %s actuation%s: plant pid %d, controller pid %d\n",
                  scenario.name.c_str(), c.scenario.c_str(), c.iface.c_str(), c.mode.c_str(),
                  scenario.controller.actuation == control::ActuationKind::esc ? "esc" : "torque",
                  c.fd ? ", CAN FD" : "", plant->pid(), controller->pid());

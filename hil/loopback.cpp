@@ -51,6 +51,8 @@ LoopbackRun run_loopback(const ControllerNodeConfig& controller_config,
     if (!answered) ++run.unanswered;
     plant.step(dt_s, prec);
     prec.tick_ns = now;
+    prec.imu_sent_ns = now;
+
     run.plant.push_back(prec);
     plant.housekeeping(now, to_controller);
     deliver_to_controller(now);

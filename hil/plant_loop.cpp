@@ -109,6 +109,7 @@ void PlantLoop::run_realtime(const rt::StopFlag& stop) noexcept {
     result_.wake.record(w);
     tx_.clear();
     node_.poll_imu(tx_, static_cast<std::uint64_t>(w.woke_ns / 1000));
+    rec_.imu_sent_ns = rt::monotonic_now_ns();
     if (!tx_.empty()) bus_.send(tx_);
     drain(0);
     rec_.wake_latency_ns = w.latency_ns();
@@ -132,6 +133,7 @@ void PlantLoop::run_lockstep(const rt::StopFlag& stop) noexcept {
       continue;
     }
     matcher_.expect(node_.last_imu_index());
+    rec_.imu_sent_ns = rt::monotonic_now_ns();
     bus_.send(tx_);
     std::int64_t deadline = rt::monotonic_now_ns() + config_.lockstep_timeout_ns;
     std::uint32_t resends = 0;

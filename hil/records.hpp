@@ -86,6 +86,7 @@ struct PlantRecord {
   std::uint64_t skipped_periods = 0;  // periods this step covered beyond one (realtime overrun)
   bool imu_sent = false;              // an IMU sample of this state went out
   std::uint64_t imu_index = 0;        // its sample index (its counter on the wire, unwrapped)
+  std::int64_t imu_sent_ns = 0;       // CLOCK_MONOTONIC just before it was sent [ns]
   // Truth at t_s with the command applied over the step.
   Quat4 q_WB{1, 0, 0, 0};
   Vec3d w_WB_B{};
@@ -164,6 +165,7 @@ void visit_fields(R& r, V&& v) {
   v("skipped_periods", "1", r.skipped_periods);
   v("imu_sent", "1", r.imu_sent);
   v("imu_index", "1", r.imu_index);
+  v("imu_sent_time", "ns", r.imu_sent_ns);
   v("q_WB", "1", r.q_WB);
   v("w_WB_B", "rad/s", r.w_WB_B);
   v("dw_WB_B", "rad/s^2", r.dw_WB_B);

@@ -48,12 +48,13 @@ JoinedRun join_logs(const std::vector<ControllerRecord>& controller,
     if (it != by_counter.end()) {
       // The nearest step in time: the first at or after rx, or the one before it.
       const auto& v = it->second;
-      auto pos = std::lower_bound(v.begin(), v.end(), c.rx_ns,
-                                  [](const PlantRecord* p, std::int64_t t) { return p->tick_ns < t; });
+      auto pos =
+          std::lower_bound(v.begin(), v.end(), c.rx_ns,
+                           [](const PlantRecord* p, std::int64_t t) { return p->imu_sent_ns < t; });
       std::int64_t best_skew = options.max_skew_ns + 1;
       for (auto cand : {pos, pos == v.begin() ? v.end() : pos - 1}) {
         if (cand == v.end()) continue;
-        const std::int64_t skew = std::abs((*cand)->tick_ns - c.rx_ns);
+        const std::int64_t skew = std::abs((*cand)->imu_sent_ns - c.rx_ns);
         if (skew < best_skew) {
           best_skew = skew;
           best = *cand;
@@ -76,9 +77,9 @@ JoinedRun join_logs(const std::vector<ControllerRecord>& controller,
     r.gamma_B_Nm = eig(c.torque_cmd_B);
     r.gamma_act_B_Nm = eig(best->torque_actuator_B);
     r.tau_ext_B_Nm = eig(best->torque_external_B);
-    r.xi_B_Nm = lumped_disturbance_Nm(eig(best->q_WB), eig(best->w_WB_B), eig(best->dw_WB_B),
-                                      eig(c.q_WD), eig(c.w_d_D), eig(c.dw_d_D), J_nominal,
-                                      eig(c.torque_applied_B));
+    r.xi_B_Nm =
+        lumped_disturbance_Nm(eig(best->q_WB), eig(best->w_WB_B), eig(best->dw_WB_B), eig(c.q_WD),
+                              eig(c.w_d_D), eig(c.dw_d_D), J_nominal, eig(c.torque_applied_B));
     r.xi_hat_B_Nm = eig(c.xi_hat_B);
     for (std::size_t i = 0; i < 4; ++i) r.esc_raw[i] = c.esc_raw_sent[i];
     r.status = c.step_status;
@@ -95,6 +96,10 @@ RunFiles join_run_dir(const std::string& dir, const sim::ScenarioConfig& scenari
       read_records<PlantRecord>(CsvTable::read(dir + "/plant.csv"));
   JoinOptions options;
   options.counter_bits = fd ? 32 : 8;
+  // Well below half the 8-bit counter's wrap time (it wraps no faster than 256 periods).
+  options.max_skew_ns =
+      fd ? 10'000'000'000
+         : static_cast<std::int64_t>(0.4 * 256 * scenario.control_period_s() * 1e9);
   RunFiles out;
   out.join = join_logs(controller, plant, scenario.controller.inertia_kg_m2.asDiagonal(), options);
   sim::MetricsAccumulator acc = sim::make_metrics(scenario);

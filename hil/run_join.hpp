@@ -3,8 +3,9 @@
 //
 // Each controller record of a sample the law ran on (event sample, verdict ok, armed) is matched
 // with the plant record of the step that sent that sample: same counter (modulo 2^8 classic,
-// 2^32 CAN FD) and the nearest plant wake-up in CLOCK_MONOTONIC (both processes on one host), at
-// most `max_skew_ns` away. The joined row takes
+// 2^32 CAN FD) and the nearest send time in CLOCK_MONOTONIC (both processes on one host) to the
+// sample's kernel receive time, at most `max_skew_ns` away (which must stay below half the time
+// the 8-bit counter takes to wrap: 128 samples). The joined row takes
 //   t, q_WD, q_DB, w_d_D, w_e_B, gamma (law output), xi_hat, esc_raw, status  from the controller,
 //   q_WB, w_WB_B, gamma_act, tau_ext                                           from the plant,
 //   xi, eq (7), from the plant's truth (q_WB, w, dw/dt) and the controller's reference (q_WD,
@@ -26,7 +27,7 @@ namespace adrc::hil {
 
 struct JoinOptions {
   unsigned counter_bits = 8;              // 8 classic, 32 CAN FD
-  std::int64_t max_skew_ns = 100'000'000;  // largest |plant wake-up - controller receive|
+  std::int64_t max_skew_ns = 50'000'000;  // largest |plant send - controller receive|
 };
 
 struct JoinedRun {

@@ -47,6 +47,20 @@ std::string ms(std::int64_t ns) {
 
 }  // namespace
 
+RunInfo run_info(std::string program, std::string scenario, std::string source, std::string mode,
+                 std::string iface, bool fd, std::string actuation, double rate_hz) {
+  RunInfo r;
+  r.program = std::move(program);
+  r.scenario = std::move(scenario);
+  r.source = std::move(source);
+  r.mode = std::move(mode);
+  r.iface = std::move(iface);
+  r.fd = fd;
+  r.actuation = std::move(actuation);
+  r.rate_hz = rate_hz;
+  return r;
+}
+
 Json latency_json(const rt::LatencySummary& s) {
   Json j;
   j["count"] = s.count;

@@ -32,6 +32,9 @@ struct RunInfo {
   double wall_time_s = 0.0;
 };
 
+RunInfo run_info(std::string program, std::string scenario, std::string source, std::string mode,
+                 std::string iface, bool fd, std::string actuation, double rate_hz);
+
 Json latency_json(const rt::LatencySummary& s);
 Json rt_json(const rt::RtSetupReport& report);
 Json run_info_json(const RunInfo& info);

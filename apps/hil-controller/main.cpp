@@ -34,6 +34,7 @@ struct Options {
   double duration_s = 0.0;
   std::uint64_t warmup = 100;
   adrc::hil::ControllerOptions node;
+  int node_id = adrc::can::bench::kControllerNodeId;
 };
 
 int run(const Options& o, const adrc::sim::ScenarioConfig& scenario) {
@@ -52,16 +53,12 @@ int run(const Options& o, const adrc::sim::ScenarioConfig& scenario) {
   hil::ControllerLoopConfig loop_cfg;
   loop_cfg.period_ns = static_cast<std::int64_t>(std::llround(cfg.controller.period_s * 1e9));
   loop_cfg.warmup_samples = o.warmup;
+  loop_cfg.lockstep = o.node.lockstep;
   hil::ControllerLoop loop(node, bus, queue, loop_cfg);
 
-  hil::RunInfo info{"hil-controller",
-                    scenario.name,
-                    scenario.source,
-                    o.mode,
-                    o.iface,
-                    o.node.fd,
-                    hil::actuation_name(cfg.controller.actuation),
-                    scenario.rates.imu_rate_hz};
+  hil::RunInfo info =
+      hil::run_info("hil-controller", scenario.name, scenario.source, o.mode, o.iface, o.node.fd,
+                    hil::actuation_name(cfg.controller.actuation), scenario.rates.imu_rate_hz);
   const auto start = std::chrono::steady_clock::now();
   adrc::rt::RtThread thread(hil::rt_thread_config("hil-controller", o.priority, o.cpu),
                             [&](const adrc::rt::StopFlag& stop) { loop.run(stop); });
@@ -95,7 +92,7 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("--set", o.overrides, "override a scenario value, PATH=VALUE (repeatable)");
   app.add_option("--can", o.iface, "CAN interface")->capture_default_str();
-  app.add_option("--node-id", o.node.node_id, "DroneCAN node ID")
+  app.add_option("--node-id", o.node_id, "DroneCAN node ID")
       ->check(CLI::Range(1, 127))
       ->capture_default_str();
   app.add_option("--actuation", o.actuation, "override the scenario's actuation")
@@ -134,6 +131,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   o.node.lockstep = o.mode == "lockstep";
+  o.node.node_id = static_cast<std::uint8_t>(o.node_id);
 
   adrc::sim::ScenarioConfig scenario;
   try {

@@ -1,8 +1,5 @@
 # hil-plant: the plant emulator node on a CAN bus (docs/hil.md). the RT loop counts the RT
 # loop's heap allocations after its warm-up (reported at exit).
-if(NOT TARGET sim)  # TEMPORARY until sim/ lands on main
-  return()
-endif()
 find_package(CLI11 REQUIRED)
 add_executable(hil-plant main.cpp)
 target_link_libraries(hil-plant PRIVATE hil CLI11::CLI11)

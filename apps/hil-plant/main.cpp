@@ -40,6 +40,9 @@ struct Options {
   std::uint32_t lockstep_retries = 5;
   std::uint64_t warmup = 100;
   adrc::hil::PlantOptions node;
+  int node_id = adrc::can::bench::kPlantNodeId;
+  int controller_node_id = adrc::can::bench::kControllerNodeId;
+  int esc_node_id_base = adrc::can::bench::kEscNodeIdBase;
 };
 
 int run(const Options& o, const adrc::sim::ScenarioConfig& scenario) {
@@ -70,14 +73,9 @@ int run(const Options& o, const adrc::sim::ScenarioConfig& scenario) {
   loop_cfg.warmup_steps = o.warmup;
   hil::PlantLoop loop(node, bus, queue, loop_cfg);
 
-  hil::RunInfo info{"hil-plant",
-                    scenario.name,
-                    scenario.source,
-                    o.mode,
-                    o.iface,
-                    o.node.fd,
-                    hil::actuation_name(scenario.controller.actuation),
-                    scenario.rates.imu_rate_hz};
+  hil::RunInfo info =
+      hil::run_info("hil-plant", scenario.name, scenario.source, o.mode, o.iface, o.node.fd,
+                    hil::actuation_name(scenario.controller.actuation), scenario.rates.imu_rate_hz);
   const auto start = std::chrono::steady_clock::now();
   adrc::rt::RtThread thread(hil::rt_thread_config("hil-plant", o.priority, o.cpu),
                             [&](const adrc::rt::StopFlag& stop) { loop.run(stop); });
@@ -129,14 +127,14 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("--set", o.overrides, "override a scenario value, PATH=VALUE (repeatable)");
   app.add_option("--can", o.iface, "CAN interface")->capture_default_str();
-  app.add_option("--node-id", o.node.node_id, "DroneCAN node ID of the plant")
+  app.add_option("--node-id", o.node_id, "DroneCAN node ID of the plant")
       ->check(CLI::Range(1, 127))
       ->capture_default_str();
-  app.add_option("--controller-node-id", o.node.controller_node_id,
+  app.add_option("--controller-node-id", o.controller_node_id,
                  "DroneCAN node ID of the controller (its frames start the run)")
       ->check(CLI::Range(1, 127))
       ->capture_default_str();
-  app.add_option("--esc-node-id-base", o.node.esc_node_id_base,
+  app.add_option("--esc-node-id-base", o.esc_node_id_base,
                  "DroneCAN node ID of ESC 0 (ESC i is this + i)")
       ->check(CLI::Range(1, 124))
       ->capture_default_str();
@@ -176,6 +174,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   o.node.lockstep = o.mode == "lockstep";
+  o.node.node_id = static_cast<std::uint8_t>(o.node_id);
+  o.node.controller_node_id = static_cast<std::uint8_t>(o.controller_node_id);
+  o.node.esc_node_id_base = static_cast<std::uint8_t>(o.esc_node_id_base);
 
   adrc::sim::ScenarioConfig scenario;
   try {

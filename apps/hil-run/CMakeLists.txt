@@ -1,7 +1,4 @@
 # hil-run: the launcher of a HIL run (hil-plant + hil-controller on one bus); scripts/hil wraps it.
-if(NOT TARGET sim)  # TEMPORARY until sim/ lands on main
-  return()
-endif()
 find_package(CLI11 REQUIRED)
 add_executable(hil-run main.cpp)
 target_link_libraries(hil-run PRIVATE hil CLI11::CLI11)

@@ -9,6 +9,7 @@ add_executable(test_hil_unit
   test_loopback.cpp
   test_plant_node.cpp)
 target_link_libraries(test_hil_unit PRIVATE hil adrc_alloc_counter GTest::gtest_main)
+target_compile_definitions(test_hil_unit PRIVATE ADRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 adrc_target_defaults(test_hil_unit)
 adrc_gtest(test_hil_unit LABELS unit)
 

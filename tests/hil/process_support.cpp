@@ -17,7 +17,9 @@
 
 namespace adrc::hil::test {
 
-std::string source_dir() { return ADRC_SOURCE_DIR; }
+std::string source_dir() {
+  return ADRC_SOURCE_DIR;
+}
 
 std::string scenario_file(const std::string& name) {
   return source_dir() + "/scenarios/" + name + ".yaml";
@@ -55,13 +57,18 @@ std::vector<std::string> with_sets(std::vector<std::string> argv,
 
 BusLog::BusLog(const std::string& iface, const std::filesystem::path& file) : file_(file) {
   // candump as found on PATH (can-utils), through /usr/bin/env since posix_spawn takes a path.
-  candump_.emplace(std::vector<std::string>{"/usr/bin/env", "candump", "-L", iface},
-                   file.string());
+  // A large receive buffer: candump runs SCHED_OTHER next to SCHED_FIFO processes and may be
+  // kept off the CPU for a while; it must not lose frames meanwhile.
+  candump_.emplace(
+      std::vector<std::string>{"/usr/bin/env", "candump", "-L", "-r", "8388608", iface},
+      file.string());
   // Give it time to open its socket before the test starts sending.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
 }
 
-BusLog::~BusLog() { stop(); }
+BusLog::~BusLog() {
+  stop();
+}
 
 void BusLog::stop() {
   if (!candump_) return;
@@ -86,6 +93,51 @@ std::vector<BusLog::Entry> BusLog::frames() const {
     }
   }
   return out;
+}
+
+bool BusLog::wait_for(const std::function<bool(const std::vector<Entry>&)>& done,
+                      std::chrono::milliseconds timeout) const {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    if (done(frames())) return true;
+    if (std::chrono::steady_clock::now() >= until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+}
+
+std::size_t count_after(const std::vector<BusLog::Entry>& frames, std::uint64_t t_us,
+                        const std::function<bool(const RxEvent&)>& pred) {
+  std::size_t n = 0;
+  for (const BusLog::Entry& f : frames) n += f.t_us > t_us && pred(f.event);
+  return n;
+}
+
+bool is_imu_frame(const RxEvent& e) {
+  return e.kind == RxEvent::Kind::bench && (std::holds_alternative<can::bench::ImuRate>(e.bench) ||
+                                            std::holds_alternative<can::bench::ImuFd>(e.bench));
+}
+
+bool is_arming(const RxEvent& e, std::uint8_t status) {
+  if (e.kind != RxEvent::Kind::dronecan || e.source_node != can::bench::kControllerNodeId)
+    return false;
+  const auto* a = std::get_if<can::dronecan::ArmingStatus>(&e.dronecan);
+  return a != nullptr && a->status == status;
+}
+
+bool wait_armed_and_running(const BusLog& bus, std::uint64_t t_us, std::size_t samples,
+                            std::chrono::milliseconds timeout) {
+  return bus.wait_for(
+      [&](const std::vector<BusLog::Entry>& frames) {
+        std::uint64_t armed_us = 0;
+        for (const BusLog::Entry& f : frames) {
+          if (f.t_us > t_us && is_arming(f.event, 255)) {
+            armed_us = f.t_us;
+            break;
+          }
+        }
+        return armed_us != 0 && count_after(frames, armed_us, is_imu_frame) >= samples;
+      },
+      timeout);
 }
 
 bool wait_until(const std::function<bool()>& done, std::chrono::milliseconds timeout) {

@@ -44,11 +44,24 @@ class BusLog {
     RxEvent event;
   };
   std::vector<Entry> frames() const;
+  // Re-reads the log every 100 ms until `done(frames())` holds or `timeout` passes (candump
+  // writes its file in blocks: what it shows lags the bus by up to a few kB of text).
+  bool wait_for(const std::function<bool(const std::vector<Entry>&)>& done,
+                std::chrono::milliseconds timeout) const;
 
  private:
   std::filesystem::path file_;
   std::optional<ChildProcess> candump_;
 };
+
+// Frames of the log after t_us that satisfy `pred`.
+std::size_t count_after(const std::vector<BusLog::Entry>& frames, std::uint64_t t_us,
+                        const std::function<bool(const RxEvent&)>& pred);
+bool is_imu_frame(const RxEvent& e);                    // ImuRate (one per classic sample) or ImuFd
+bool is_arming(const RxEvent& e, std::uint8_t status);  // the controller's ArmingStatus
+// Waits until the controller has armed after t_us and `samples` IMU samples have gone by since.
+bool wait_armed_and_running(const BusLog& bus, std::uint64_t t_us, std::size_t samples,
+                            std::chrono::milliseconds timeout);
 
 // Polls `done` every 20 ms for up to `timeout`; true once it holds.
 bool wait_until(const std::function<bool()>& done, std::chrono::milliseconds timeout);

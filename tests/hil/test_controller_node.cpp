@@ -218,7 +218,8 @@ TEST(ControllerNode, ReferenceInputTakesEffectAtTheNextSampleAndSurvivesARearm) 
   for (std::uint32_t k = 0; k < 10; ++k) h.sample(k, k * kMs);
   EXPECT_EQ(h.node.counters().references_accepted, 0u);  // the initial value is not new
   EXPECT_NE(h.rec.w_d_D[2], 0.3);
-  input.write(to_command(control::ReferenceProfile::constant_rate(control::Vec3(0.1, 0.2, 0.3)), 1));
+  input.write(
+      to_command(control::ReferenceProfile::constant_rate(control::Vec3(0.1, 0.2, 0.3)), 1));
   h.sample(10, 10 * kMs);
   EXPECT_EQ(h.rec.w_d_D, (Vec3d{0.1, 0.2, 0.3}));
   EXPECT_EQ(h.node.counters().references_accepted, 1u);

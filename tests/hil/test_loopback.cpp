@@ -1,44 +1,20 @@
 // Controller and plant nodes in one thread with frames passed in memory (hil/loopback.hpp): every
 // sample answered once, the same run twice gives the same records, the paper's scenario
-// converges in both actuations, and the wire's quantisation alone moves the run by a small,
-// stated amount against the same loop without a wire.
+// converges in both actuations, and the wire's quantisation alone moves the paper's run by less
+// than the stated bound against the offline simulation (hil-sim's loop, no wire).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
 
 #include "hil/loopback.hpp"
+#include "hil/scenario_nodes.hpp"
+#include "hil/wire_bound.hpp"
 #include "hil_test_support.hpp"
+#include "sim/simulation.hpp"
 
 namespace adrc::hil {
 namespace {
-
-// The offline loop with no wire, as sim::Simulation steps it: IMU at t_k, controller step k,
-// command to the plant, one period.
-std::vector<plant::PlantState> no_wire(const ControllerNodeConfig& c, const PlantNodeConfig& p,
-                                       std::uint64_t steps) {
-  control::AttitudeController controller(c.controller);
-  plant::Plant plant(p.plant);
-  plant::ImuSample imu;
-  std::vector<plant::PlantState> out;
-  for (std::uint64_t k = 0; k < steps; ++k) {
-    if (const auto s = plant.poll_imu()) imu = *s;
-    const control::ControllerOutput& o = controller.step(k, imu.q_WB, imu.w_WB_B_rad_s);
-    if (c.controller.actuation == control::ActuationKind::esc) {
-      plant.set_esc_command(o.esc_raw);
-    } else {
-      plant.set_torque_command(o.torque_applied_B_Nm);
-    }
-    out.push_back(plant.state());
-    plant.step(p.step_period_s);
-  }
-  return out;
-}
-
-double angle(const Quat4& a, const control::Quat& b) {
-  const double d = std::abs(a[0] * b(0) + a[1] * b(1) + a[2] * b(2) + a[3] * b(3));
-  return 2.0 * std::acos(std::min(1.0, d));
-}
 
 TEST(Loopback, EverySampleIsAnsweredOnceAndTheRunIsRepeatable) {
   for (bool esc : {false, true}) {
@@ -75,25 +51,43 @@ TEST(Loopback, PaperScenarioConvergesInBothActuations) {
   }
 }
 
-TEST(Loopback, WireQuantisationAloneMovesTheRunByLessThanTheStatedBound) {
+// The bound stated in docs/hil.md ("Lockstep and hil-sim") and checked over vcan by
+// tests/apps/hil-run: the in-memory loopback is what the bus computes, sim::Simulation what
+// hil-sim computes, on scenarios/paper.yaml.
+TEST(Loopback, WireQuantisationAloneMovesThePaperRunByLessThanTheStatedBound) {
   for (bool fd : {false, true}) {
-    const ControllerNodeConfig c = test::controller_config(false, fd);
-    const PlantNodeConfig p = test::plant_config(false, fd);
-    const std::uint64_t steps = 30000;
-    const LoopbackRun wire = run_loopback(c, p, steps);
-    const std::vector<plant::PlantState> ideal = no_wire(c, p, steps);
-    double max_angle = 0.0, max_dw = 0.0;
-    for (std::size_t k = 0; k < steps; ++k) {
-      max_angle = std::max(max_angle, angle(wire.plant[k].q_WB, ideal[k].q_WB));
+    const sim::ScenarioConfig s = sim::load_scenario(ADRC_SOURCE_DIR "/scenarios/paper.yaml");
+    ControllerOptions co;
+    co.fd = fd;
+    co.lockstep = true;
+    PlantOptions po;
+    po.fd = fd;
+    po.lockstep = true;
+    const LoopbackRun wire =
+        run_loopback(controller_node_config(s, co), plant_node_config(s, po), s.num_steps());
+    sim::Simulation offline(s);
+    double max_angle = 0.0, max_dw = 0.0, max_dgamma = 0.0;
+    for (std::size_t k = 0; k < wire.plant.size(); ++k) {
+      const sim::LogRow& row = offline.step();
+      control::Quat q;
+      for (int i = 0; i < 4; ++i) q(i) = wire.plant[k].q_WB[static_cast<std::size_t>(i)];
+      max_angle = std::max(max_angle, 2.0 * std::acos(std::min(1.0, std::abs(q.dot(row.q_WB)))));
       for (int i = 0; i < 3; ++i) {
-        max_dw = std::max(max_dw, std::abs(wire.plant[k].w_WB_B[i] - ideal[k].w_WB_B(i)));
+        const auto u = static_cast<std::size_t>(i);
+        max_dw = std::max(max_dw, std::abs(wire.plant[k].w_WB_B[u] - row.w_WB_B(i)));
+        max_dgamma =
+            std::max(max_dgamma, std::abs(wire.controller[k].torque_cmd_B[u] - row.gamma_B_Nm(i)));
       }
     }
-    RecordProperty(fd ? "fd_max_angle_rad" : "classic_max_angle_rad", std::to_string(max_angle));
-    RecordProperty(fd ? "fd_max_dw_rad_s" : "classic_max_dw_rad_s", std::to_string(max_dw));
-    std::printf("%s: max attitude difference %.3g rad, max rate difference %.3g rad/s\n",
-                fd ? "fd" : "classic", max_angle, max_dw);
+    std::printf(
+        "%s wire vs hil-sim, paper.yaml 30 s: max attitude %.3g rad, rate %.3g rad/s, "
+        "Gamma %.3g N m\n",
+        fd ? "CAN FD" : "classic", max_angle, max_dw, max_dgamma);
+    RecordProperty(fd ? "fd_attitude_rad" : "classic_attitude_rad", std::to_string(max_angle));
+    RecordProperty(fd ? "fd_rate_rad_s" : "classic_rate_rad_s", std::to_string(max_dw));
     EXPECT_GT(max_angle, 0.0);  // the wire does change the run
+    EXPECT_LE(max_angle, fd ? kFdAttitudeBound_rad : kClassicAttitudeBound_rad);
+    EXPECT_LE(max_dw, fd ? kFdRateBound_rad_s : kClassicRateBound_rad_s);
   }
 }
 

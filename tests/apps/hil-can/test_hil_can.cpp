@@ -343,7 +343,7 @@ TEST(HilCanStatus, NonCanAndMissingInterfacesAreClearErrors) {
   EXPECT_EQ(missing.status, 1);
   EXPECT_NE(missing.err.find("No interface 'nosuch0' exists"), std::string::npos) << missing.err;
   EXPECT_NE(missing.err.find("scripts/vcan-sandbox"), std::string::npos) << missing.err;
-  EXPECT_NE(run(hil_can() + " status").status, 0);                      // IFACE is required
+  EXPECT_NE(run(hil_can() + " status").status, 0);                        // IFACE is required
   EXPECT_NE(run(hil_can() + " status vcan0 --restart-ms -5").status, 0);  // out of range
 }
 

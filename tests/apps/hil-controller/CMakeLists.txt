@@ -1,8 +1,5 @@
 # hil-controller as a process with hil-plant on a vcan bus, candump observing (labels vcan,
 # process); its usage without a bus (process).
-if(NOT TARGET hil-controller)  # TEMPORARY until sim/ lands on main
-  return()
-endif()
 add_executable(test_hil_controller test_hil_controller.cpp)
 target_link_libraries(test_hil_controller PRIVATE adrc_hil_process_support GTest::gtest_main)
 target_compile_definitions(test_hil_controller PRIVATE

@@ -28,10 +28,6 @@ constexpr double kPeriod_s = 1.0 / test::kRealtimeRateHz;
 // What User-Mode Linux adds to a deadline: its wake-ups are late by up to tens of ms.
 constexpr double kSchedulingSlack_s = 0.1;
 
-bool is_imu(const RxEvent& e) {
-  return e.kind == RxEvent::Kind::bench && (std::holds_alternative<bench::ImuRate>(e.bench) ||
-                                            std::holds_alternative<bench::ImuFd>(e.bench));
-}
 // A command frame of the controller: torque (armed bit) or RawCommand (all zero = not driving).
 std::optional<bool> command_drives(const RxEvent& e) {
   if (e.kind == RxEvent::Kind::bench) {
@@ -47,8 +43,8 @@ std::optional<bool> command_drives(const RxEvent& e) {
   return std::nullopt;
 }
 std::optional<std::uint8_t> arming(const RxEvent& e) {
-  if (e.kind == RxEvent::Kind::dronecan && e.source_node == bench::kControllerNodeId)
-    if (const auto* a = std::get_if<dc::ArmingStatus>(&e.dronecan)) return a->status;
+  for (std::uint8_t status : {0, 255})
+    if (test::is_arming(e, status)) return status;
   return std::nullopt;
 }
 
@@ -73,10 +69,12 @@ TEST_F(HilController, KillThePlantFailsafeRestartItRecoversSigtermDisarms) {
   for (const std::string act : {"torque", "esc"}) {
     const auto dir = test::scratch_dir("ctrl-" + act);
     test::BusLog bus(iface_, dir / "bus.log");
+    const std::uint64_t start_us = test::realtime_now_us();
     ChildProcess controller(controller_argv(dir / "c", act), (dir / "controller.out").string());
     std::optional<ChildProcess> plant;
     plant.emplace(plant_argv(dir / "p1", act), (dir / "plant1.out").string());
-    std::this_thread::sleep_for(3s);
+    // Given the loop closed and armed for 2 s (process start-up is slow in User-Mode Linux),
+    ASSERT_TRUE(test::wait_armed_and_running(bus, start_us, 500, 60s)) << act;
     // When the plant dies,
     const std::uint64_t kill_us = test::realtime_now_us();
     plant->signal(SIGKILL);
@@ -85,7 +83,7 @@ TEST_F(HilController, KillThePlantFailsafeRestartItRecoversSigtermDisarms) {
     // and comes back,
     const std::uint64_t restart_us = test::realtime_now_us();
     plant.emplace(plant_argv(dir / "p2", act), (dir / "plant2.out").string());
-    std::this_thread::sleep_for(7s);
+    ASSERT_TRUE(test::wait_armed_and_running(bus, restart_us, 1500, 60s)) << act;
     // and the controller is stopped with SIGTERM,
     const std::uint64_t term_us = test::realtime_now_us();
     controller.signal(SIGTERM);
@@ -94,14 +92,25 @@ TEST_F(HilController, KillThePlantFailsafeRestartItRecoversSigtermDisarms) {
     EXPECT_EQ(*code, 0) << test::read_text(dir / "controller.out");
     plant->signal(SIGTERM);
     EXPECT_EQ(plant->wait_for(10s).value_or(-1), 0) << test::read_text(dir / "plant2.out");
-    std::this_thread::sleep_for(300ms);
+    // candump may lag: wait until it has written the controller's last frame.
+    EXPECT_TRUE(bus.wait_for(
+        [&](const std::vector<test::BusLog::Entry>& f) {
+          return test::count_after(f, term_us, [](const RxEvent& e) {
+                   if (e.kind != RxEvent::Kind::dronecan ||
+                       e.source_node != bench::kControllerNodeId)
+                     return false;
+                   const auto* n = std::get_if<dc::NodeStatus>(&e.dronecan);
+                   return n != nullptr && n->mode == dc::NodeStatus::kModeOffline;
+                 }) > 0;
+        },
+        10s));
     bus.stop();
     const std::vector<test::BusLog::Entry> frames = bus.frames();
 
     // Then on the bus: the last IMU frame of the first plant, and what the controller sent after.
     std::uint64_t last_imu_us = 0, first_imu2_us = 0;
     for (const auto& f : frames) {
-      if (!is_imu(f.event)) continue;
+      if (!test::is_imu_frame(f.event)) continue;
       if (f.t_us < kill_us + 50'000) last_imu_us = f.t_us;
       if (f.t_us > restart_us && first_imu2_us == 0) first_imu2_us = f.t_us;
     }
@@ -149,8 +158,9 @@ TEST_F(HilController, KillThePlantFailsafeRestartItRecoversSigtermDisarms) {
     EXPECT_TRUE(zero_after_term) << act;
     EXPECT_TRUE(disarm_after_term) << act;
     EXPECT_TRUE(offline_after_term) << act;
-    std::printf("%s: last IMU -> zero command %.1f ms, -> ArmingStatus 0 %.1f ms (timeout %.0f ms)\n",
-                act.c_str(), to_zero_s * 1e3, to_disarm_s * 1e3, kTimeoutPeriods * kPeriod_s * 1e3);
+    std::printf(
+        "%s: last IMU -> zero command %.1f ms, -> ArmingStatus 0 %.1f ms (timeout %.0f ms)\n",
+        act.c_str(), to_zero_s * 1e3, to_disarm_s * 1e3, kTimeoutPeriods * kPeriod_s * 1e3);
 
     // The controller's own account: one failsafe (timeout), one re-arm, converged after it,
     // ended by SIGTERM, and no allocation in the RT loop.
@@ -165,11 +175,13 @@ TEST_F(HilController, KillThePlantFailsafeRestartItRecoversSigtermDisarms) {
     std::size_t late = 0;
     for (const ControllerRecord& r : log) {
       // Records of the second plant's run, 4 s after the re-arm (step_index restarts at 0).
-      if (r.event != 0 || !r.armed || r.rx_kernel_realtime_ns / 1000 < static_cast<std::int64_t>(first_imu2_us))
+      if (r.event != 0 || !r.armed ||
+          r.rx_kernel_realtime_ns / 1000 < static_cast<std::int64_t>(first_imu2_us))
         continue;
       if (r.t_s < 4.0) continue;
       ++late;
-      for (int i = 1; i < 4; ++i) max_qv_after_rearm = std::max(max_qv_after_rearm, std::abs(r.q_DB[i]));
+      for (int i = 1; i < 4; ++i)
+        max_qv_after_rearm = std::max(max_qv_after_rearm, std::abs(r.q_DB[i]));
     }
     EXPECT_GT(late, 100u) << act;
     EXPECT_LE(max_qv_after_rearm, 0.1) << act;

@@ -1,8 +1,5 @@
 # hil-plant as a process with hil-controller on a vcan bus, candump observing (labels vcan,
 # process).
-if(NOT TARGET hil-plant)  # TEMPORARY until sim/ lands on main
-  return()
-endif()
 add_executable(test_hil_plant test_hil_plant.cpp)
 target_link_libraries(test_hil_plant PRIVATE adrc_hil_process_support GTest::gtest_main)
 target_compile_definitions(test_hil_plant PRIVATE

@@ -48,18 +48,23 @@ TEST_F(HilPlant, KillTheControllerActuatorsStopAfterTheCommandTimeoutRestartReco
   for (const std::string act : {"esc", "torque"}) {
     const bool esc = act == "esc";
     const auto dir = test::scratch_dir("plant-" + act);
+    test::BusLog bus(iface_, dir / "bus.log");
+    const std::uint64_t start_us = test::realtime_now_us();
     ChildProcess plant(plant_argv(dir / "p", {"--actuation", act, "--duration", "0"}),
                        (dir / "plant.out").string());
     std::optional<ChildProcess> controller;
     controller.emplace(controller_argv(dir / "c1", {"--actuation", act}),
                        (dir / "controller1.out").string());
-    std::this_thread::sleep_for(3s);
+    // Given the loop closed and armed for 2 s (process start-up is slow in User-Mode Linux),
+    ASSERT_TRUE(test::wait_armed_and_running(bus, start_us, 500, 60s)) << act;
+    // when the controller dies and another one starts 1.5 s later,
     controller->signal(SIGKILL);
     ASSERT_TRUE(controller->wait_for(5s));
     std::this_thread::sleep_for(1500ms);
+    const std::uint64_t restart_us = test::realtime_now_us();
     controller.emplace(controller_argv(dir / "c2", {"--actuation", act}),
                        (dir / "controller2.out").string());
-    std::this_thread::sleep_for(6s);
+    ASSERT_TRUE(test::wait_armed_and_running(bus, restart_us, 1000, 60s)) << act;
     controller->signal(SIGTERM);
     EXPECT_EQ(controller->wait_for(10s).value_or(-1), 0);
     plant.signal(SIGTERM);
@@ -83,8 +88,7 @@ TEST_F(HilPlant, KillTheControllerActuatorsStopAfterTheCommandTimeoutRestartReco
     const double hold_s = log[first_zero].t_s - log[last_cmd].t_s;
     // The command was taken at the step of last_cmd (plant time); zero strictly after 250 ms, at
     // the next step: one period later, or the step's length if the loop overran there.
-    const double step_s =
-        kPeriod_s * static_cast<double>(1 + log[first_zero - 1].skipped_periods);
+    const double step_s = kPeriod_s * static_cast<double>(1 + log[first_zero - 1].skipped_periods);
     EXPECT_GT(hold_s, 0.25 - 1e-9) << act;
     EXPECT_LE(hold_s, 0.25 + step_s + 1e-9) << act;
     std::printf("%s: last command at plant t = %.3f s, actuators zero at %.3f s: %.1f ms later\n",
@@ -105,7 +109,9 @@ TEST_F(HilPlant, KillTheControllerActuatorsStopAfterTheCommandTimeoutRestartReco
     EXPECT_EQ(s["ended_by"].get<std::string>(), "SIGTERM");
     EXPECT_TRUE(s["allocations"]["counted"].get<bool>());
     EXPECT_EQ(s["allocations"]["count"].get<int>(), 0);
-    if (esc) EXPECT_GE(s["escs"][0]["timeouts"].get<int>(), 1);
+    if (esc) {
+      EXPECT_GE(s["escs"][0]["timeouts"].get<int>(), 1);
+    }
   }
 }
 
@@ -125,13 +131,18 @@ TEST_F(HilPlant, LockstepWithTheControllerGoneExitsThreeNamingTheSample) {
   ChildProcess plant(plant_argv(dir / "p", {"--mode", "lockstep", "--lockstep-timeout", "0.2",
                                             "--lockstep-retries", "2"}),
                      (dir / "plant.out").string());
+  test::BusLog bus(iface_, dir / "bus.log");
   ChildProcess controller(controller_argv(dir / "c", {"--mode", "lockstep"}),
                           (dir / "controller.out").string());
-  ASSERT_TRUE(test::wait_until(
-      [&] { return std::filesystem::exists(dir / "p" / "plant.csv") &&
-                   std::filesystem::file_size(dir / "p" / "plant.csv") > 0; },
-      10s));
-  std::this_thread::sleep_for(1s);
+  // Given a lockstep run going (200 samples answered),
+  ASSERT_TRUE(bus.wait_for(
+      [](const std::vector<test::BusLog::Entry>& f) {
+        return test::count_after(f, 0, [](const RxEvent& e) {
+                 return e.kind == RxEvent::Kind::bench &&
+                        std::holds_alternative<can::bench::TorqueCommand>(e.bench);
+               }) >= 200;
+      },
+      60s));
   controller.signal(SIGKILL);
   controller.wait_for(5s);
   const auto killed = std::chrono::steady_clock::now();

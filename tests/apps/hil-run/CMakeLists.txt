@@ -1,8 +1,5 @@
 # hil-run with the real hil-plant and hil-controller on a vcan bus (labels vcan, process), and its
 # usage without a bus (process). Run the vcan ones through scripts/vcan-sandbox.
-if(NOT TARGET hil-run)  # TEMPORARY until sim/ lands on main
-  return()
-endif()
 add_executable(test_hil_run test_hil_run.cpp)
 target_link_libraries(test_hil_run PRIVATE adrc_hil_process_support GTest::gtest_main)
 target_compile_definitions(test_hil_run PRIVATE HIL_RUN_EXE="$<TARGET_FILE:hil-run>"

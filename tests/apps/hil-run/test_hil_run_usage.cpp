@@ -32,7 +32,7 @@ TEST(HilRunUsage, HelpBadArgumentsAndAMissingInterface) {
   EXPECT_NE(test::read_text(dir / "none.log").find("none.yaml"), std::string::npos);
   // An interface that does not exist: both programs fail with the socket's message, status 1.
   EXPECT_EQ(run({HIL_RUN_EXE, test::scenario_file("paper"), "--can", "nosuchcan0", "--out",
-                 (dir / "run").string(), "--set", "duration_s=1"},
+                 (dir / "run").string(), "--set", "duration_s=6"},
                 dir / "nosuch.log"),
             1);
   const std::string plant_log = test::read_text(dir / "run" / "plant.log");
