@@ -14,3 +14,5 @@ add_subdirectory(dds)
 add_subdirectory(sim)
 add_subdirectory(hil)
 add_subdirectory(apps)
+
+adrc_label_targets(unit vcan dds process threads nosan)
