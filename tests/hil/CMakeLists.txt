@@ -1,5 +1,6 @@
 # Tests of hil/ and the HIL programs.
-#   test_hil_unit   the nodes' logic, failsafe, ESCs, IMU checks, lockstep, CSV, loopback  unit
+#   test_hil_unit      the nodes' logic, failsafe, ESCs, IMU checks, lockstep, CSV, loopback  unit
+#   test_hil_threads   record drain across threads, signals, child processes       unit;threads
 add_executable(test_hil_unit
   test_controller_node.cpp
   test_csv.cpp
@@ -12,6 +13,11 @@ target_link_libraries(test_hil_unit PRIVATE hil adrc_alloc_counter GTest::gtest_
 target_compile_definitions(test_hil_unit PRIVATE ADRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 adrc_target_defaults(test_hil_unit)
 adrc_gtest(test_hil_unit LABELS unit)
+
+add_executable(test_hil_threads test_process_plumbing.cpp)
+target_link_libraries(test_hil_threads PRIVATE hil GTest::gtest_main)
+adrc_target_defaults(test_hil_threads)
+adrc_gtest(test_hil_threads LABELS unit threads)
 
 #   test_hil_loops_vcan   the RT loops of both nodes over a vcan bus, in one process     vcan
 add_executable(test_hil_loops_vcan test_loops_vcan.cpp)

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <thread>
 
+#include <gtest/gtest.h>
+
 #include "can/candump_parse.hpp"
 #include "hil/csv.hpp"
 
@@ -25,12 +27,16 @@ std::string scenario_file(const std::string& name) {
   return source_dir() + "/scenarios/" + name + ".yaml";
 }
 
-std::filesystem::path scratch_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("adrc-hil-test-" + std::to_string(::getpid()) + "-" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+ScratchDir::ScratchDir(const std::string& name)
+    : path_(std::filesystem::temp_directory_path() /
+            ("adrc-hil-test-" + std::to_string(::getpid()) + "-" + name)) {
+  std::filesystem::remove_all(path_);
+  std::filesystem::create_directories(path_);
+}
+
+ScratchDir::~ScratchDir() {
+  std::error_code ec;
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(path_, ec);
 }
 
 std::vector<std::string> rate_overrides(double rate_hz) {

@@ -18,8 +18,20 @@ namespace adrc::hil::test {
 
 std::string source_dir();
 std::string scenario_file(const std::string& name);  // scenarios/<name>.yaml
-// A fresh folder under the temporary directory, unique to this process and `name`.
-std::filesystem::path scratch_dir(const std::string& name);
+// A fresh folder under the temporary directory, unique to this process and `name`, removed at
+// the end of the test if it passed (kept for a look if it failed).
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name);
+  ~ScratchDir();
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const std::filesystem::path& path() const noexcept { return path_; }
+  std::filesystem::path operator/(const std::string& child) const { return path_ / child; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 // The rate the realtime tests run at, and the overrides that set it.
 inline constexpr double kRealtimeRateHz = 250.0;

@@ -67,7 +67,7 @@ class HilController : public ::adrc::test::VcanTest {
 
 TEST_F(HilController, KillThePlantFailsafeRestartItRecoversSigtermDisarms) {
   for (const std::string act : {"torque", "esc"}) {
-    const auto dir = test::scratch_dir("ctrl-" + act);
+    const test::ScratchDir dir("ctrl-" + act);
     test::BusLog bus(iface_, dir / "bus.log");
     const std::uint64_t start_us = test::realtime_now_us();
     ChildProcess controller(controller_argv(dir / "c", act), (dir / "controller.out").string());

@@ -47,7 +47,7 @@ bool zero(const PlantRecord& r, bool esc) {
 TEST_F(HilPlant, KillTheControllerActuatorsStopAfterTheCommandTimeoutRestartRecovers) {
   for (const std::string act : {"esc", "torque"}) {
     const bool esc = act == "esc";
-    const auto dir = test::scratch_dir("plant-" + act);
+    const test::ScratchDir dir("plant-" + act);
     test::BusLog bus(iface_, dir / "bus.log");
     const std::uint64_t start_us = test::realtime_now_us();
     ChildProcess plant(plant_argv(dir / "p", {"--actuation", act, "--duration", "0"}),
@@ -116,7 +116,7 @@ TEST_F(HilPlant, KillTheControllerActuatorsStopAfterTheCommandTimeoutRestartReco
 }
 
 TEST_F(HilPlant, WithoutAControllerItExitsThreeAfterTheStartTimeout) {
-  const auto dir = test::scratch_dir("plant-alone");
+  const test::ScratchDir dir("plant-alone");
   const auto start = std::chrono::steady_clock::now();
   ChildProcess plant(plant_argv(dir / "p", {"--start-timeout", "1"}), (dir / "plant.out").string());
   EXPECT_EQ(plant.wait_for(20s).value_or(-1), 3);
@@ -127,7 +127,7 @@ TEST_F(HilPlant, WithoutAControllerItExitsThreeAfterTheStartTimeout) {
 }
 
 TEST_F(HilPlant, LockstepWithTheControllerGoneExitsThreeNamingTheSample) {
-  const auto dir = test::scratch_dir("plant-lockstep-gone");
+  const test::ScratchDir dir("plant-lockstep-gone");
   ChildProcess plant(plant_argv(dir / "p", {"--mode", "lockstep", "--lockstep-timeout", "0.2",
                                             "--lockstep-retries", "2"}),
                      (dir / "plant.out").string());

@@ -3,14 +3,16 @@
 add_executable(test_hil_run test_hil_run.cpp)
 target_link_libraries(test_hil_run PRIVATE adrc_hil_process_support GTest::gtest_main)
 target_compile_definitions(test_hil_run PRIVATE HIL_RUN_EXE="$<TARGET_FILE:hil-run>"
-                                                HIL_SIM_EXE="$<TARGET_FILE:hil-sim>")
+                                                HIL_SIM_EXE="$<TARGET_FILE:hil-sim>"
+                                                ADRC_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(test_hil_run hil-run hil-plant hil-controller hil-sim)
 adrc_target_defaults(test_hil_run)
 adrc_gtest(test_hil_run LABELS vcan process PROPERTIES RUN_SERIAL TRUE TIMEOUT 1800)
 
 add_executable(test_hil_run_usage test_hil_run_usage.cpp)
 target_link_libraries(test_hil_run_usage PRIVATE adrc_hil_process_support GTest::gtest_main)
-target_compile_definitions(test_hil_run_usage PRIVATE HIL_RUN_EXE="$<TARGET_FILE:hil-run>")
+target_compile_definitions(test_hil_run_usage PRIVATE HIL_RUN_EXE="$<TARGET_FILE:hil-run>"
+                                                      ADRC_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(test_hil_run_usage hil-run hil-plant hil-controller)
 adrc_target_defaults(test_hil_run_usage)
 adrc_gtest(test_hil_run_usage LABELS process)

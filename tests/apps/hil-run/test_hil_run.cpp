@@ -103,7 +103,7 @@ class HilRun : public ::adrc::test::VcanTest {};
 
 TEST_F(HilRun, LockstepPaperMeetsTheOfflineThresholdsAndMatchesHilSimWithinTheWireBound) {
   for (bool fd : {false, true}) {
-    const auto dir = test::scratch_dir(fd ? "lockstep-fd" : "lockstep");
+    const test::ScratchDir dir(fd ? "lockstep-fd" : "lockstep");
     // The classic run is the paper's 30 s; the CAN FD one 10 s (User-Mode Linux steps slowly).
     const std::string duration = fd ? "10" : "30";
     std::vector<std::string> more = {"--mode", "lockstep", "--set", "duration_s=" + duration};
@@ -161,7 +161,7 @@ TEST_F(HilRun, LockstepPaperMeetsTheOfflineThresholdsAndMatchesHilSimWithinTheWi
 }
 
 void expect_realtime_run(const std::string& iface, const std::string& actuation) {
-  const auto dir = test::scratch_dir("realtime-" + actuation);
+  const test::ScratchDir dir("realtime-" + actuation);
   std::vector<std::string> more = {"--mode",  "realtime", "--actuation",
                                    actuation, "--set",    "duration_s=20"};
   for (const std::string& s : test::rate_overrides()) {
@@ -208,6 +208,20 @@ void expect_realtime_run(const std::string& iface, const std::string& actuation)
       c["timing"]["wake_latency"]["p50_ns"].get<double>() / 1e3,
       c["timing"]["wake_latency"]["p99_ns"].get<double>() / 1e3, p["timing"]["overruns"].get<int>(),
       c["imu"]["lost"].get<int>());
+}
+
+TEST_F(HilRun, ScriptsHilRunsTheLauncherOfTheBuildTree) {
+  const test::ScratchDir dir("script");
+  ASSERT_EQ(run({"/usr/bin/env", std::string("ADRC_BUILD_DIR=") + ADRC_BINARY_DIR, "bash",
+                 test::source_dir() + "/scripts/hil", test::scenario_file("paper"), "--can", iface_,
+                 "--mode", "lockstep", "--out", (dir / "run").string(), "--set", "duration_s=6"},
+                dir / "script.log", std::chrono::seconds(300)),
+            0)
+      << test::read_text(dir / "script.log");
+  const Json m = read_json(dir / "run" / "metrics.json");
+  EXPECT_EQ(m["hil"]["rows"].get<int>(), 6000);
+  EXPECT_EQ(m["hil"]["mode"].get<std::string>(), "lockstep");
+  EXPECT_NE(test::read_text(dir / "script.log").find("max |q~_v|"), std::string::npos);
 }
 
 TEST_F(HilRun, RealtimeTorqueTwentySecondsConverges) {

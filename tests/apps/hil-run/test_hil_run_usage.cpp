@@ -21,9 +21,16 @@ int run(const std::vector<std::string>& argv, const std::filesystem::path& log) 
 }
 
 TEST(HilRunUsage, HelpBadArgumentsAndAMissingInterface) {
-  const auto dir = test::scratch_dir("usage");
+  const test::ScratchDir dir("usage");
   EXPECT_EQ(run({HIL_RUN_EXE, "--help"}, dir / "help.log"), 0);
   EXPECT_NE(test::read_text(dir / "help.log").find("--mode"), std::string::npos);
+  EXPECT_EQ(run({"/usr/bin/env", std::string("ADRC_BUILD_DIR=") + ADRC_BINARY_DIR, "bash",
+                 test::source_dir() + "/scripts/hil", "--help"},
+                dir / "script-help.log"),
+            0);
+  EXPECT_NE(test::read_text(dir / "script-help.log").find("scripts/vcan-sandbox -- scripts/hil"),
+            std::string::npos);
+  EXPECT_NE(test::read_text(dir / "script-help.log").find("--controller-arg"), std::string::npos);
   EXPECT_NE(run({HIL_RUN_EXE, test::scenario_file("paper"), "--mode", "fast"}, dir / "mode.log"),
             0);
   EXPECT_EQ(run({HIL_RUN_EXE, (dir / "none.yaml").string(), "--out", (dir / "x").string()},
