@@ -18,9 +18,28 @@ ControllerLoop::ControllerLoop(ControllerNode& node, Bus& bus,
       config_(config),
       timer_(config.period_ns, config.period_ns / 2) {}
 
+LoopStatus ControllerLoop::loop_status() const noexcept {
+  LoopStatus s;
+  s.running = node_.counters().samples > 0;
+  s.armed = node_.failsafe().armed();
+  s.failsafe = static_cast<std::uint8_t>(node_.failsafe().reason());
+  s.health = static_cast<std::uint8_t>(node_.failsafe().health());
+  s.steps = node_.counters().steps;
+  s.overruns = result_.overruns;
+  s.can_rx_dropped = bus_.kernel_drops();
+  const ImuCheckCounters& imu = node_.checker().counters();
+  s.can_rejected_frames = node_.dispatcher().counters().rejected +
+                          node_.dispatcher().counters().decode_errors + imu.not_valid +
+                          imu.non_finite + imu.not_unit;
+  return s;
+}
+
 void ControllerLoop::send_and_push(bool have_record) noexcept {
   if (!tx_.empty()) bus_.send(tx_);
-  if (!have_record) return;
+  if (!have_record) {
+    tap_.status(loop_status());
+    return;
+  }
   rec_.sent_ns = rt::monotonic_now_ns();
   rec_.exec_ns = rec_.sent_ns - rec_.woke_ns;
   exec_max_ns_ = std::max(exec_max_ns_, rec_.exec_ns);
@@ -32,6 +51,8 @@ void ControllerLoop::send_and_push(bool have_record) noexcept {
   }
   rec_.overruns = result_.overruns;
   records_.try_push(rec_);  // full: dropped and counted by the queue
+  tap_.offer(rec_);         // the DDS writer's queue, idem
+  tap_.status(loop_status());
   ++result_.records;
 }
 

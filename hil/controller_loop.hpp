@@ -4,7 +4,8 @@
 // past the next housekeeping frame), hands every frame
 // to the ControllerNode, sends what the node appended in the same cycle (the command first, then
 // any due ArmingStatus / NodeStatus), stamps the record with the send time and pushes it into the
-// SPSC queue. On a stop request it sends the node's stop frames (zero command, ArmingStatus 0,
+// SPSC queue (and, with DDS, every N-th into the DDS writer's own queue: hil/telemetry_tap.hpp).
+// On a stop request it sends the node's stop frames (zero command, ArmingStatus 0,
 // NodeStatus OFFLINE) and returns.
 //
 // After `warmup_samples` samples it counts the thread's heap allocations (rt::AllocationCounter,
@@ -18,6 +19,7 @@
 #include "hil/bus.hpp"
 #include "hil/controller_node.hpp"
 #include "hil/records.hpp"
+#include "hil/telemetry_tap.hpp"
 #include "rt/event_timer.hpp"
 #include "rt/latency_histogram.hpp"
 #include "rt/loop_stats.hpp"
@@ -53,6 +55,10 @@ class ControllerLoop {
   ControllerLoop(ControllerNode& node, Bus& bus, rt::SpscQueue<ControllerRecord>& records,
                  const ControllerLoopConfig& config);
 
+  // The DDS hand-off (hil/telemetry_tap.hpp): each record also goes to the tap, and the loop's
+  // counters to its status mailbox, every cycle. Off by default. Not RT-safe (before run()).
+  void set_telemetry_tap(const TelemetryTap<ControllerRecord>& tap) noexcept { tap_ = tap; }
+
   // The RT thread's body. RT-safe.
   void run(const rt::StopFlag& stop) noexcept;
 
@@ -61,10 +67,12 @@ class ControllerLoop {
 
  private:
   void send_and_push(bool have_record) noexcept;
+  LoopStatus loop_status() const noexcept;
 
   ControllerNode& node_;
   Bus& bus_;
   rt::SpscQueue<ControllerRecord>& records_;
+  TelemetryTap<ControllerRecord> tap_;
   ControllerLoopConfig config_;
   rt::EventTimer timer_;
   TxBatch tx_;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <optional>
 #include <stdexcept>
+#include <type_traits>
 
 #include "hil/child_process.hpp"
 #include "hil/program.hpp"
@@ -30,6 +31,20 @@ std::vector<std::string> common_args(const LaunchConfig& c) {
     a.push_back("--set");
     a.push_back(s);
   }
+  if (!c.dds) a.push_back("--no-dds");
+  const auto option = [&a](const char* name, const auto& value) {
+    if (!value) return;
+    a.push_back(name);
+    if constexpr (std::is_same_v<std::decay_t<decltype(*value)>, std::string>) {
+      a.push_back(*value);
+    } else {
+      a.push_back(std::to_string(*value));
+    }
+  };
+  option("--domain", c.dds_domain);
+  option("--topic-prefix", c.dds_topic_prefix);
+  option("--vehicle-id", c.vehicle_id);
+  option("--telemetry-decimation", c.telemetry_decimation);
   return a;
 }
 

@@ -11,7 +11,9 @@
 // SIGINT / SIGTERM to the launcher stop both processes the same way. Not RT-safe.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +31,12 @@ struct LaunchConfig {
   std::string controller_exe;
   std::vector<std::string> plant_args;       // passed on as they are
   std::vector<std::string> controller_args;  // idem
+  // DDS, passed to both programs (docs/dds.md): --no-dds when off, the rest when set.
+  bool dds = true;
+  std::optional<int> dds_domain;
+  std::optional<std::string> dds_topic_prefix;
+  std::optional<int> vehicle_id;
+  std::optional<std::uint32_t> telemetry_decimation;
   double timeout_s = 0.0;  // for the plant to finish; 0: automatic from the duration and mode
   bool quiet = false;
 };

@@ -93,12 +93,26 @@ void PlantLoop::count_allocations_after_warmup() noexcept {
   }
 }
 
+LoopStatus PlantLoop::loop_status() const noexcept {
+  LoopStatus s;
+  s.running = result_.steps > 0;
+  s.armed = rec_.command_armed;
+  s.steps = result_.steps;
+  s.overruns = result_.wake.overruns;
+  s.can_rx_dropped = bus_.kernel_drops();
+  s.can_rejected_frames =
+      node_.dispatcher().counters().rejected + node_.dispatcher().counters().decode_errors;
+  return s;
+}
+
 void PlantLoop::finish_step(double dt_s, std::int64_t tick_ns) noexcept {
   node_.step(dt_s, rec_);
   rec_.tick_ns = tick_ns;
   records_.try_push(rec_);  // full: dropped and counted by the queue
+  tap_.offer(rec_);         // the DDS writer's queue, idem
   ++result_.records;
   ++result_.steps;
+  tap_.status(loop_status());
   count_allocations_after_warmup();
 }
 

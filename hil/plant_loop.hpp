@@ -27,6 +27,7 @@
 #include "hil/lockstep.hpp"
 #include "hil/plant_node.hpp"
 #include "hil/records.hpp"
+#include "hil/telemetry_tap.hpp"
 #include "rt/alloc_counter.hpp"
 #include "rt/loop_stats.hpp"
 #include "rt/periodic_timer.hpp"
@@ -78,6 +79,10 @@ class PlantLoop {
   PlantLoop(PlantNode& node, Bus& bus, rt::SpscQueue<PlantRecord>& records,
             const PlantLoopConfig& config);
 
+  // The DDS hand-off (hil/telemetry_tap.hpp): each truth record also goes to the tap, and the
+  // loop's counters to its status mailbox, every step. Off by default. Not RT-safe.
+  void set_telemetry_tap(const TelemetryTap<PlantRecord>& tap) noexcept { tap_ = tap; }
+
   void run(const rt::StopFlag& stop) noexcept;  // the RT thread's body. RT-safe.
   const PlantLoopResult& result() const noexcept { return result_; }  // once run() returned
 
@@ -88,11 +93,13 @@ class PlantLoop {
   void drain(std::int64_t timeout_ns) noexcept;
   void finish_step(double dt_s, std::int64_t tick_ns) noexcept;
   bool done() const noexcept;
+  LoopStatus loop_status() const noexcept;
   void count_allocations_after_warmup() noexcept;
 
   PlantNode& node_;
   Bus& bus_;
   rt::SpscQueue<PlantRecord>& records_;
+  TelemetryTap<PlantRecord> tap_;
   PlantLoopConfig config_;
   double period_s_;
   rt::PeriodicTimer timer_;

@@ -13,6 +13,7 @@
 
 #include "can/socketcan.hpp"
 #include "hil/controller_loop.hpp"
+#include "hil/dds_cli.hpp"
 #include "hil/program.hpp"
 #include "hil/record_log.hpp"
 #include "hil/scenario_nodes.hpp"
@@ -35,6 +36,8 @@ struct Options {
   std::uint64_t warmup = 100;
   adrc::hil::ControllerOptions node;
   int node_id = adrc::can::bench::kControllerNodeId;
+  adrc::hil::DdsOptions dds;
+  adrc::dds::BusOptions dds_bus;
 };
 
 int run(const Options& o, const adrc::sim::ScenarioConfig& scenario) {
@@ -55,6 +58,22 @@ int run(const Options& o, const adrc::sim::ScenarioConfig& scenario) {
   loop_cfg.warmup_samples = o.warmup;
   loop_cfg.lockstep = o.node.lockstep;
   hil::ControllerLoop loop(node, bus, queue, loop_cfg);
+  std::optional<hil::DdsNode<hil::ControllerRecord>> dds;
+  if (o.dds.enabled) {
+    hil::DdsNode<hil::ControllerRecord>::Config dds_cfg;
+    dds_cfg.options = o.dds;
+    dds_cfg.period_ns = loop_cfg.period_ns;
+    dds_cfg.lockstep = o.node.lockstep;
+    dds_cfg.start_ns = adrc::rt::monotonic_now_ns();
+    try {
+      dds.emplace(dds_cfg, &reference, hil::to_command(cfg.controller.reference));
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string("DDS: ") + e.what() + " (" +
+                               adrc::dds::describe_bus(o.dds.bus()) +
+                               "); --no-dds runs without it");
+    }
+    loop.set_telemetry_tap(dds->tap());
+  }
 
   hil::RunInfo info =
       hil::run_info("hil-controller", scenario.name, scenario.source, o.mode, o.iface, o.node.fd,
@@ -67,10 +86,14 @@ int run(const Options& o, const adrc::sim::ScenarioConfig& scenario) {
   info.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   drain.stop();
-  hil::write_json(
-      o.log_dir + "/controller-summary.json",
-      hil::controller_summary(info, thread.report(), node, loop.result(), bus, queue.dropped()));
-  std::fprintf(stderr, "%s\n", hil::controller_line(info, node, loop.result()).c_str());
+  if (dds) dds->stop();
+  hil::Json summary =
+      hil::controller_summary(info, thread.report(), node, loop.result(), bus, queue.dropped());
+  summary["dds"] = dds ? dds->summary() : hil::Json{{"enabled", false}};
+  hil::write_json(o.log_dir + "/controller-summary.json", summary);
+  std::string line = hil::controller_line(info, node, loop.result());
+  if (dds) line += hil::dds_line(*dds);
+  std::fprintf(stderr, "%s\n", line.c_str());
   return 0;
 }
 
@@ -129,9 +152,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--warmup", o.warmup, "samples before the RT loop's allocations are counted")
       ->capture_default_str();
+  adrc::hil::add_dds_options(app, o.dds, o.dds_bus, "Telemetry");
   CLI11_PARSE(app, argc, argv);
   o.node.lockstep = o.mode == "lockstep";
   o.node.node_id = static_cast<std::uint8_t>(o.node_id);
+  adrc::hil::apply_bus_options(o.dds, o.dds_bus);
 
   adrc::sim::ScenarioConfig scenario;
   try {
@@ -139,6 +164,7 @@ int main(int argc, char** argv) {
     if (!o.actuation.empty()) overrides.push_back("actuation.mode=" + o.actuation);
     scenario = adrc::sim::load_scenario(o.scenario, overrides);
     adrc::hil::controller_node_config(scenario, o.node);  // validates the options too
+    if (o.dds.enabled) o.dds.validate();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hil-controller: error: %s\n", e.what());
     return 2;

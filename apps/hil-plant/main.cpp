@@ -2,7 +2,8 @@
 // bus: the simulated multirotor with its IMU and its ESCs (or torque actuator). Its RT thread
 // steps the plant on the wall clock (realtime) or sample by sample against the controller's
 // answers (lockstep); a log thread writes the truth to DIR/plant.csv; at exit it writes
-// DIR/plant-summary.json and prints one line. docs/hil.md.
+// DIR/plant-summary.json and prints one line. With DDS (default; --no-dds: none) it publishes
+// PlantTruth and BenchStatus (hil/dds_bridge.hpp). docs/hil.md, docs/dds.md.
 // Exit status: 0 finished or stopped by a signal, 1 a run-time failure (bus, files), 2 bad
 // arguments or scenario, 3 the run failed (no controller, a lockstep sample left unanswered).
 #include <CLI/CLI.hpp>
@@ -15,11 +16,13 @@
 #include <vector>
 
 #include "can/socketcan.hpp"
+#include "hil/dds_cli.hpp"
 #include "hil/plant_loop.hpp"
 #include "hil/program.hpp"
 #include "hil/record_log.hpp"
 #include "hil/scenario_nodes.hpp"
 #include "hil/summary.hpp"
+#include "rt/clock.hpp"
 #include "sim/scenario.hpp"
 
 namespace {
@@ -43,6 +46,8 @@ struct Options {
   int node_id = adrc::can::bench::kPlantNodeId;
   int controller_node_id = adrc::can::bench::kControllerNodeId;
   int esc_node_id_base = adrc::can::bench::kEscNodeIdBase;
+  adrc::hil::DdsOptions dds;
+  adrc::dds::BusOptions dds_bus;
 };
 
 int run(const Options& o, const adrc::sim::ScenarioConfig& scenario) {
@@ -72,6 +77,22 @@ int run(const Options& o, const adrc::sim::ScenarioConfig& scenario) {
   loop_cfg.lockstep_retries = o.lockstep_retries;
   loop_cfg.warmup_steps = o.warmup;
   hil::PlantLoop loop(node, bus, queue, loop_cfg);
+  std::optional<hil::DdsNode<hil::PlantRecord>> dds;
+  if (o.dds.enabled) {
+    hil::DdsNode<hil::PlantRecord>::Config dds_cfg;
+    dds_cfg.options = o.dds;
+    dds_cfg.period_ns = loop_cfg.period_ns;
+    dds_cfg.lockstep = o.node.lockstep;
+    dds_cfg.start_ns = adrc::rt::monotonic_now_ns();
+    try {
+      dds.emplace(dds_cfg, nullptr, hil::ReferenceCommand{});
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string("DDS: ") + e.what() + " (" +
+                               adrc::dds::describe_bus(o.dds.bus()) +
+                               "); --no-dds runs without it");
+    }
+    loop.set_telemetry_tap(dds->tap());
+  }
 
   hil::RunInfo info =
       hil::run_info("hil-plant", scenario.name, scenario.source, o.mode, o.iface, o.node.fd,
@@ -86,9 +107,13 @@ int run(const Options& o, const adrc::sim::ScenarioConfig& scenario) {
   const hil::PlantLoopResult& r = loop.result();
   if (info.ended_by == "finished") info.ended_by = hil::to_string(r.status);
   drain.stop();
-  hil::write_json(o.log_dir + "/plant-summary.json",
-                  hil::plant_summary(info, thread.report(), node, r, bus, queue.dropped()));
-  std::fprintf(stderr, "%s\n", hil::plant_line(info, node, r).c_str());
+  if (dds) dds->stop();
+  hil::Json summary = hil::plant_summary(info, thread.report(), node, r, bus, queue.dropped());
+  summary["dds"] = dds ? dds->summary() : hil::Json{{"enabled", false}};
+  hil::write_json(o.log_dir + "/plant-summary.json", summary);
+  std::string line = hil::plant_line(info, node, r);
+  if (dds) line += hil::dds_line(*dds);
+  std::fprintf(stderr, "%s\n", line.c_str());
   switch (r.status) {
     case hil::PlantLoopStatus::no_controller:
       std::fprintf(stderr,
@@ -172,8 +197,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--warmup", o.warmup, "steps before the RT loop's allocations are counted")
       ->capture_default_str();
+  adrc::hil::add_dds_options(app, o.dds, o.dds_bus, "PlantTruth");
   CLI11_PARSE(app, argc, argv);
   o.node.lockstep = o.mode == "lockstep";
+  adrc::hil::apply_bus_options(o.dds, o.dds_bus);
   o.node.node_id = static_cast<std::uint8_t>(o.node_id);
   o.node.controller_node_id = static_cast<std::uint8_t>(o.controller_node_id);
   o.node.esc_node_id_base = static_cast<std::uint8_t>(o.esc_node_id_base);
@@ -184,6 +211,7 @@ int main(int argc, char** argv) {
     if (!o.actuation.empty()) overrides.push_back("actuation.mode=" + o.actuation);
     scenario = adrc::sim::load_scenario(o.scenario, overrides);
     adrc::hil::plant_node_config(scenario, o.node);  // validates the options too
+    if (o.dds.enabled) o.dds.validate();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hil-plant: error: %s\n", e.what());
     return 2;

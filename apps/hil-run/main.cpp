@@ -43,6 +43,16 @@ int main(int argc, char** argv) {
   app.add_option("--plant-exe", c.plant_exe, "the hil-plant program")->capture_default_str();
   app.add_option("--controller-exe", c.controller_exe, "the hil-controller program")
       ->capture_default_str();
+  app.add_flag("--dds,!--no-dds", c.dds,
+               "both programs publish over DDS (Telemetry, PlantTruth, BenchStatus; default on)");
+  app.add_option("-d,--domain", c.dds_domain, "DDS domain id for both programs")
+      ->check(CLI::Range(0, 230));
+  app.add_option("--topic-prefix", c.dds_topic_prefix, "DDS topic prefix for both programs");
+  app.add_option("--vehicle-id", c.vehicle_id, "DDS vehicle id for both programs")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--telemetry-decimation", c.telemetry_decimation,
+                 "both programs publish every N-th cycle over DDS")
+      ->check(CLI::Range(1, 1000000));
   app.add_flag("--quiet,-q", c.quiet, "print only errors");
   CLI11_PARSE(app, argc, argv);
   return adrc::hil::launch(c, stdout, stderr);

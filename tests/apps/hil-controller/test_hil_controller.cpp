@@ -48,18 +48,20 @@ std::optional<std::uint8_t> arming(const RxEvent& e) {
   return std::nullopt;
 }
 
+// These tests watch the bus only: --no-dds keeps the sandbox's one CPU for the loop and candump.
 class HilController : public ::adrc::test::VcanTest {
  protected:
   std::vector<std::string> plant_argv(const std::filesystem::path& log, const std::string& act) {
-    return test::with_sets(test::program_args(HIL_PLANT_EXE, test::scenario_file("paper"), iface_,
-                                              log, {"--actuation", act, "--duration", "0"}),
-                           test::rate_overrides());
+    return test::with_sets(
+        test::program_args(HIL_PLANT_EXE, test::scenario_file("paper"), iface_, log,
+                           {"--actuation", act, "--duration", "0", "--no-dds"}),
+        test::rate_overrides());
   }
   std::vector<std::string> controller_argv(const std::filesystem::path& log,
                                            const std::string& act) {
     return test::with_sets(
         test::program_args(HIL_CONTROLLER_EXE, test::scenario_file("paper"), iface_, log,
-                           {"--actuation", act, "--imu-timeout-periods",
+                           {"--actuation", act, "--no-dds", "--imu-timeout-periods",
                             std::to_string(kTimeoutPeriods), "--rearm-samples", "50"}),
         test::rate_overrides());
   }

@@ -25,17 +25,22 @@ constexpr double kPeriod_s = 1.0 / test::kRealtimeRateHz;
 
 class HilPlant : public ::adrc::test::VcanTest {
  protected:
+  // These tests watch the bus only: without DDS the sandbox's one CPU is not shared with it.
+  static std::vector<std::string> no_dds(std::vector<std::string> more) {
+    more.push_back("--no-dds");
+    return more;
+  }
   std::vector<std::string> plant_argv(const std::filesystem::path& log,
                                       const std::vector<std::string>& more) {
     return test::with_sets(
-        test::program_args(HIL_PLANT_EXE, test::scenario_file("paper"), iface_, log, more),
+        test::program_args(HIL_PLANT_EXE, test::scenario_file("paper"), iface_, log, no_dds(more)),
         test::rate_overrides());
   }
   std::vector<std::string> controller_argv(const std::filesystem::path& log,
                                            const std::vector<std::string>& more) {
-    return test::with_sets(
-        test::program_args(HIL_CONTROLLER_EXE, test::scenario_file("paper"), iface_, log, more),
-        test::rate_overrides());
+    return test::with_sets(test::program_args(HIL_CONTROLLER_EXE, test::scenario_file("paper"),
+                                              iface_, log, no_dds(more)),
+                           test::rate_overrides());
   }
 };
 
