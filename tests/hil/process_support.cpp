@@ -1,5 +1,6 @@
 #include "process_support.hpp"
 
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -7,8 +8,6 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
-
-#include <gtest/gtest.h>
 
 #include "can/candump_parse.hpp"
 #include "hil/csv.hpp"

@@ -2,7 +2,6 @@
 // record drain takes everything the RT side pushed, in order, from another thread, and flushes
 // on stop; the blocked stop signals are taken by wait(); a child's exit code and signal.
 #include <gtest/gtest.h>
-
 #include <signal.h>
 #include <unistd.h>
 
