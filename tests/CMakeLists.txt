@@ -12,6 +12,7 @@ add_subdirectory(can)
 add_subdirectory(rt)
 add_subdirectory(dds)
 add_subdirectory(sim)
+add_subdirectory(hil)
 add_subdirectory(apps)
 
 adrc_label_targets(unit vcan dds process threads nosan)
