@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -96,6 +97,13 @@ adrc::can::Options measuring_options() {
   return o;
 }
 
+// Kernel receive timestamps are CLOCK_REALTIME: the end of the run is judged on the same clock.
+std::int64_t realtime_now_ns() noexcept {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  return rt::to_ns(ts);
+}
+
 // The loop: runs on the RT thread. Everything it fills is sized before.
 void measure(const Options& o, adrc::can::Socket& tx, adrc::can::Socket& rx,
              adrc::bench::ResponseMatcher& matcher, std::vector<std::int64_t>& samples,
@@ -112,7 +120,6 @@ void measure(const Options& o, adrc::can::Socket& tx, adrc::can::Socket& rx,
   const std::int64_t start_ns = rt::monotonic_now_ns();
   std::int64_t next_ns = start_ns;
   std::int64_t end_ns = INT64_MAX;  // set once everything is sent: settle time for answers
-  std::int64_t last_rx_ns = 0;
   while (!stop.stop_requested()) {
     std::int64_t now = rt::monotonic_now_ns();
     if (res.sent < total && now >= next_ns) {
@@ -135,7 +142,6 @@ void measure(const Options& o, adrc::can::Socket& tx, adrc::can::Socket& rx,
       break;
     }
     if (r.status != adrc::can::RecvStatus::frame) continue;
-    last_rx_ns = r.timestamp_ns;
     if (!frame.extended && frame.id == bench::kImuAttitudeId) {
       bench::ImuAttitude a;
       if (bench::decode(frame, a) == bench::BenchStatus::ok)
@@ -159,7 +165,7 @@ void measure(const Options& o, adrc::can::Socket& tx, adrc::can::Socket& rx,
       if (samples.size() < samples.capacity()) samples.push_back(*dt);
     }
   }
-  matcher.finish(last_rx_ns);
+  matcher.finish(realtime_now_ns());
   res.elapsed_s = static_cast<double>(rt::monotonic_now_ns() - start_ns) * 1e-9;
 }
 
