@@ -7,7 +7,7 @@ RUN_DIR holds one folder per environment (native/, sandbox/), each with what the
   conditions.json     machine, kernel, load, UML or not, the run's parameters
   load_end.txt        "load_end L1 L5 L15"
   wakeup.txt          bench/rt/vs_cyclictest.sh's table (rt-latency vs cyclictest)
-  sweep/rt-latency-R.txt, sweep/cyclictest-R.txt   the overrun sweep at R Hz
+  sweep/rt-latency-R-K.txt, sweep/cyclictest-R-K.txt   the overrun sweep at R Hz, round K
   can_rtt.jsonl       one can_rtt --json object per round, with "responder" and "round"
 Every ratio compares two figures of the same environment and run (same boot): figures from inside
 User-Mode Linux mean nothing on their own. Prints results.md.
@@ -94,21 +94,35 @@ def parse_cyclictest_histogram(text, period_us):
             "p99_us": p99, "max_us": stats["Max Latencies"], "late": late}
 
 
+def combine(runs, sums, worst):
+    """Rounds of one tool at one rate -> one entry: `sums` added up, `worst` the largest."""
+    runs = [r for r in runs if r is not None]
+    if not runs:
+        return None
+    out = {k: sum(r[k] for r in runs) for k in sums}
+    out.update({k: max(r[k] for r in runs) for k in worst})
+    out["rounds"] = len(runs)
+    return out
+
+
 def parse_sweep(folder):
+    """sweep/<tool>-<rate>-<round>.txt -> one row per rate, the rounds combined."""
+    by_rate = {}
+    for f in folder.glob("*-*-*.txt"):
+        m = re.match(r"^(rt-latency|cyclictest)-(\d+)-(\d+)$", f.stem)
+        if m:
+            by_rate.setdefault(int(m.group(2)), {}).setdefault(m.group(1), []).append(f)
     rows = []
-    for f in folder.glob("rt-latency-*.txt"):
-        rate = int(f.stem.split("-")[-1])
+    for rate in sorted(by_rate):
         period_us = 1_000_000 // rate
-        ct_file = folder / f"cyclictest-{rate}.txt"
-        rows.append({
-            "rate_hz": rate,
-            "period_us": period_us,
-            "rt_latency": parse_rt_latency_line(f.read_text()),
-            "cyclictest": parse_cyclictest_histogram(ct_file.read_text(), period_us) if ct_file.exists() else None,
-        })
-        a, b = rows[-1]["rt_latency"], rows[-1]["cyclictest"]
-        rows[-1]["overruns_to_late"] = ratio(a and a.get("overruns"), b and b.get("late"))
-    rows.sort(key=lambda r: r["rate_hz"])
+        files = by_rate[rate]
+        rl = [parse_rt_latency_line(f.read_text()) for f in sorted(files.get("rt-latency", []))]
+        ct = [parse_cyclictest_histogram(f.read_text(), period_us) for f in sorted(files.get("cyclictest", []))]
+        a = combine(rl, ["cycles", "overruns", "skipped"], ["p99_us", "max_us"])
+        b = combine(ct, ["cycles", "late"], ["p99_us", "max_us"])
+        rows.append({"rate_hz": rate, "period_us": period_us, "rt_latency": a, "cyclictest": b,
+                     "rounds": {"rt_latency": rl, "cyclictest": ct},
+                     "overruns_to_late": ratio(a and a["overruns"], b and b["late"])})
     return rows
 
 
@@ -203,8 +217,8 @@ def markdown(results):
         elif can:
             md += [f"Bus response: not measured here ({can['not_run']}).", ""]
         if env.get("sweep"):
-            md += ["Overrun sweep, rt-latency vs cyclictest at the same rate (late = wake-ups at least one "
-                   "period late):", "",
+            md += ["Overrun sweep, rt-latency vs cyclictest at the same rate, all rounds added up (late = "
+                   "wake-ups at least one period late; p99 and max: the worst round):", "",
                    "| rate [Hz] | period [us] | rt-latency cycles | overruns | skipped | p99 [us] | max [us] | cyclictest cycles | late | p99 [us] | max [us] | overruns / late |",
                    "|---|---|---|---|---|---|---|---|---|---|---|---|"]
             for r in env["sweep"]:

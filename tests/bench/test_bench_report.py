@@ -112,11 +112,14 @@ class WholeRun(unittest.TestCase):
         (sandbox / "conditions.json").write_text(conditions("sandbox", True))
         (sandbox / "load_end.txt").write_text("load_end 1.0 0.5 0.2\n")
         (sandbox / "wakeup.txt").write_text(WAKEUP)
-        for rate, over in [(250, 0), (500, 0), (1000, 4)]:
+        for rate, over in [(250, [0, 0]), (500, [0, 0]), (1000, [0, 4])]:
             us = 1_000_000 // rate
-            (sandbox / "sweep" / f"rt-latency-{rate}.txt").write_text(rt_line(rate * 2, over, over, us))
-            (sandbox / "sweep" / f"cyclictest-{rate}.txt").write_text(
-                cyclictest_hist({10: rate * 2 - 1, 1500: 1}))
+            for k, o in enumerate(over, start=1):
+                (sandbox / "sweep" / f"rt-latency-{rate}-{k}.txt").write_text(
+                    rt_line(rate * 2, o, 2 * o, us, mx=100 * k))
+                (sandbox / "sweep" / f"cyclictest-{rate}-{k}.txt").write_text(
+                    cyclictest_hist({10: rate * 2 - 1, 900: 1}))
+        (sandbox / "sweep" / "rt-latency-250-1.err").write_text("rt thread ...\n")
         (sandbox / "can_rtt.jsonl").write_text("\n".join([
             rtt("can_echo", 1, 50, 100, 400), rtt("can_echo", 2, 70, 300, 800), rtt("can_echo", 3, 60, 200, 600),
             rtt("hil-controller", 1, 120, 400, 1200, lost=2), rtt("hil-controller", 2, 180, 600, 1800)]) + "\n")
@@ -135,8 +138,13 @@ class WholeRun(unittest.TestCase):
             self.assertEqual(sorted(res["envs"]), ["native", "sandbox"])
             s = res["envs"]["sandbox"]
             self.assertEqual(s["conditions"]["load_end"], "1.0 0.5 0.2")
-            self.assertEqual(s["highest_zero_overrun_hz"], {"rt_latency": 500, "cyclictest_no_late_wakeup": 500})
+            self.assertEqual(s["highest_zero_overrun_hz"], {"rt_latency": 500, "cyclictest_no_late_wakeup": 1000})
             self.assertEqual([r["rate_hz"] for r in s["sweep"]], [250, 500, 1000])  # numeric order
+            top = s["sweep"][2]
+            self.assertEqual(top["rt_latency"], {"cycles": 4000, "overruns": 4, "skipped": 8, "p99_us": 10,
+                                                 "max_us": 200, "rounds": 2})  # rounds added up
+            self.assertEqual((top["cyclictest"]["late"], top["cyclictest"]["rounds"]), (0, 2))
+            self.assertEqual(s["sweep"][0]["cyclictest"]["late"], 0)
             summary = s["can"]["summary"]
             self.assertEqual(summary["can_echo"]["p50_us"], 60.0)  # the median of 3 rounds
             self.assertEqual(summary["hil-controller"]["p50_us"], 150.0)
