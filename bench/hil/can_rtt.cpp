@@ -97,6 +97,9 @@ adrc::can::Options measuring_options() {
   return o;
 }
 
+// Frames taken off the measuring socket before the next send is considered: 2 arrive per sample.
+constexpr int kMaxFramesPerPass = 64;
+
 // Kernel receive timestamps are CLOCK_REALTIME: the end of the run is judged on the same clock.
 std::int64_t realtime_now_ns() noexcept {
   timespec ts{};
@@ -120,8 +123,32 @@ void measure(const Options& o, adrc::can::Socket& tx, adrc::can::Socket& rx,
   const std::int64_t start_ns = rt::monotonic_now_ns();
   std::int64_t next_ns = start_ns;
   std::int64_t end_ns = INT64_MAX;  // set once everything is sent: settle time for answers
+  // One frame off the measuring socket: a sample seen, an answer, or something else.
+  auto handle_frame = [&](const adrc::can::Frame& f, std::int64_t t_ns) noexcept {
+    if (!f.extended && f.id == bench::kImuAttitudeId) {
+      bench::ImuAttitude a;
+      if (bench::decode(f, a) == bench::BenchStatus::ok) matcher.on_sample(a.sample_counter, t_ns);
+      return;
+    }
+    std::optional<std::int64_t> dt;
+    bench::TorqueCommand cmd;
+    if (by_counter && !f.extended && f.id == bench::kTorqueCommandId &&
+        bench::decode(f, cmd) == bench::BenchStatus::ok) {
+      dt = matcher.on_answer(cmd.imu_counter, t_ns);
+    } else if (!by_counter && is_raw_command(f)) {
+      dt = matcher.on_answer(0, t_ns);
+    } else {
+      ++res.other_frames;
+      return;
+    }
+    if (dt && matcher.counters().answered > o.warmup) {
+      res.response.record(*dt);
+      ++res.recorded;
+      if (samples.size() < samples.capacity()) samples.push_back(*dt);
+    }
+  };
   while (!stop.stop_requested()) {
-    std::int64_t now = rt::monotonic_now_ns();
+    const std::int64_t now = rt::monotonic_now_ns();
     if (res.sent < total && now >= next_ns) {
       sample.sample_counter = static_cast<std::uint32_t>(res.sent);
       const bench::ImuFrames f = bench::encode_imu_sample(sample, false, 0);
@@ -135,34 +162,19 @@ void measure(const Options& o, adrc::can::Socket& tx, adrc::can::Socket& rx,
       if (res.sent == total) end_ns = now + settle_ns;
     }
     if (now >= end_ns) break;
+    // Wait for a frame until the next boundary, then take everything queued before sending
+    // again: when the thread runs late, every pass is due to send, and one frame read per pass
+    // would let the measuring socket's queue grow by a frame per sample until the kernel drops.
     const std::int64_t wait_until = res.sent < total ? next_ns : end_ns;
-    const adrc::can::RecvResult r = rx.receive(frame, wait_until - now);
+    adrc::can::RecvResult r = rx.receive(frame, wait_until - now);
+    for (int n = 0; r.status == adrc::can::RecvStatus::frame; ++n) {
+      handle_frame(frame, r.timestamp_ns);
+      if (n == kMaxFramesPerPass) break;  // bounded: a flood of frames cannot stop the sending
+      r = rx.receive(frame, 0);
+    }
     if (r.status == adrc::can::RecvStatus::error) {
       res.rx_errno = r.errno_value;
       break;
-    }
-    if (r.status != adrc::can::RecvStatus::frame) continue;
-    if (!frame.extended && frame.id == bench::kImuAttitudeId) {
-      bench::ImuAttitude a;
-      if (bench::decode(frame, a) == bench::BenchStatus::ok)
-        matcher.on_sample(a.sample_counter, r.timestamp_ns);
-      continue;
-    }
-    std::optional<std::int64_t> dt;
-    bench::TorqueCommand cmd;
-    if (by_counter && !frame.extended && frame.id == bench::kTorqueCommandId &&
-        bench::decode(frame, cmd) == bench::BenchStatus::ok) {
-      dt = matcher.on_answer(cmd.imu_counter, r.timestamp_ns);
-    } else if (!by_counter && is_raw_command(frame)) {
-      dt = matcher.on_answer(0, r.timestamp_ns);
-    } else {
-      ++res.other_frames;
-      continue;
-    }
-    if (dt && matcher.counters().answered > o.warmup) {
-      res.response.record(*dt);
-      ++res.recorded;
-      if (samples.size() < samples.capacity()) samples.push_back(*dt);
     }
   }
   matcher.finish(realtime_now_ns());
