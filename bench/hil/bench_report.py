@@ -84,14 +84,16 @@ def parse_cyclictest_histogram(text, period_us):
     over = stats.get("Histogram Overflows", 0)
     total = sum(bins.values()) + over
     late = sum(c for us, c in bins.items() if us >= period_us) + over
-    rank, seen, p99 = -(-99 * total // 100), 0, stats["Max Latencies"]
-    for us in sorted(bins):
-        seen += bins[us]
-        if seen >= rank:
-            p99 = us
-            break
+    def percentile(per_mille):  # nearest rank; in the overflow only the max is known
+        rank, seen = max(1, -(-per_mille * total // 1000)), 0
+        for us in sorted(bins):
+            seen += bins[us]
+            if seen >= rank:
+                return us
+        return stats["Max Latencies"]
     return {"cycles": total, "min_us": stats.get("Min Latencies"), "avg_us": stats.get("Avg Latencies"),
-            "p99_us": p99, "max_us": stats["Max Latencies"], "late": late}
+            "p50_us": percentile(500), "p99_us": percentile(990), "p999_us": percentile(999),
+            "max_us": stats["Max Latencies"], "late": late}
 
 
 def combine(runs, sums, worst):
@@ -155,6 +157,58 @@ def parse_can(text):
     return {"runs": runs, "summary": summary}
 
 
+def latency_us(j):
+    """A process summary's latency object (count, *_ns) -> the same in us."""
+    out = {"count": j["count"]}
+    out.update({f"{k}_us": round(j[f"{k}_ns"] / 1000, 1) for k in ["min", "mean", "p50", "p99", "p999", "max"]})
+    return out
+
+
+def read_json(path):
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def add_controller_cross_check(folder, can):
+    """hil-controller-<actuation>/controller-summary.json: the controller's own receive stamp to
+    send histogram, next to can_rtt's figures for that responder."""
+    for name, s in can["summary"].items():
+        j = read_json(folder / name / "controller-summary.json")
+        if j and "timing" in j:
+            s["self_reported_response"] = latency_us(j["timing"]["response"])
+
+
+def parse_plant(folder, rate_hz):
+    """plant/wake-K/plant-summary.json and plant/cyclictest-K.txt (same rate and priority, rounds
+    alternating); plant/sweep-R/plant-summary.json."""
+    period_us = 1_000_000 // rate_hz
+    rounds = []
+    for d in sorted(folder.glob("wake-*"), key=lambda d: int(d.name.split("-")[1])):
+        k = int(d.name.split("-")[1])
+        j = read_json(d / "plant-summary.json")
+        ct_file = folder / f"cyclictest-{k}.txt"
+        entry = {"round": k,
+                 "hil_plant": None,
+                 "cyclictest": parse_cyclictest_histogram(ct_file.read_text(), period_us) if ct_file.exists() else None}
+        if j:
+            t = j["timing"]
+            entry["hil_plant"] = {**latency_us(t["wake_latency"]), "overruns": t["overruns"],
+                                  "skipped": t["skipped_periods"]}
+        if entry["hil_plant"] and entry["cyclictest"]:
+            entry["ratio"] = {f: ratio(entry["hil_plant"][f"{f}_us"], entry["cyclictest"][f"{f}_us"])
+                              for f in RATIO_FIELDS}
+        rounds.append(entry)
+    sweep = {}
+    for d in folder.glob("sweep-*"):
+        j = read_json(d / "plant-summary.json")
+        sweep[int(d.name.split("-")[1])] = None if not j else {
+            "cycles": j["timing"]["wake_latency"]["count"], "overruns": j["timing"]["overruns"],
+            "skipped": j["timing"]["skipped_periods"], "max_us": round(j["timing"]["wake_latency"]["max_ns"] / 1000)}
+    return {"wakeup": rounds, "sweep": sweep}
+
+
 def load_env(folder):
     env = {"conditions": json.loads((folder / "conditions.json").read_text())}
     load_end = folder / "load_end.txt"
@@ -171,8 +225,17 @@ def load_env(folder):
         }
     if (folder / "can_rtt.jsonl").exists():
         env["can"] = parse_can((folder / "can_rtt.jsonl").read_text())
+        add_controller_cross_check(folder, env["can"])
     elif (folder / "no_can.txt").exists():
         env["can"] = {"not_run": (folder / "no_can.txt").read_text().strip()}
+    if (folder / "plant").is_dir():
+        env["plant"] = parse_plant(folder / "plant", env["conditions"]["rate_hz"])
+        for row in env.get("sweep", []):
+            row["hil_plant"] = env["plant"]["sweep"].get(row["rate_hz"])
+        if env.get("sweep"):
+            env["highest_zero_overrun_hz"]["hil_plant"] = highest_clean_rate(env["sweep"], "hil_plant", "overruns")
+    elif (folder / "no_plant.txt").exists():
+        env["plant"] = {"not_run": (folder / "no_plant.txt").read_text().strip()}
     return env
 
 
@@ -214,8 +277,35 @@ def markdown(results):
                           f"{fmt(s['p99_us'])} | {fmt(s['p999_us'])} | {fmt(s['max_us'])} | "
                           f"{fmt(q.get('p50'))} | {fmt(q.get('p99'))} | {fmt(q.get('max'))} |")
             md.append("")
+            checks = {n: s["self_reported_response"] for n, s in can["summary"].items() if "self_reported_response" in s}
+            if checks:
+                md += ["Cross-check: the controller's own histogram, kernel receive stamp of the IMU frame to "
+                       "its send call, all rounds together (it leaves out the kernel's send path and the "
+                       "loopback that can_rtt includes) [us]:", "",
+                       "| responder | samples | p50 | p99 | p99.9 | max | can_rtt p50 / own p50 |", "|---|---|---|---|---|---|---|"]
+                for n, c in checks.items():
+                    md.append(f"| {n} | {c['count']} | {fmt(c['p50_us'])} | {fmt(c['p99_us'])} | {fmt(c['p999_us'])} | "
+                              f"{fmt(c['max_us'])} | {fmt(ratio(can['summary'][n]['p50_us'], c['p50_us']))} |")
+                md.append("")
         elif can:
             md += [f"Bus response: not measured here ({can['not_run']}).", ""]
+        plant = env.get("plant")
+        if plant and plant.get("wakeup"):
+            md += ["Wake-up latency [us] of hil-plant's RT thread (real-time mode, with hil-controller; its "
+                   "own LoopStats) vs cyclictest at the same rate and priority:", "",
+                   "| round | tool | cycles | min | p50 | p99 | p99.9 | max | overruns |", "|---|---|---|---|---|---|---|---|---|"]
+            for r in plant["wakeup"]:
+                a, b = r["hil_plant"] or {}, r["cyclictest"] or {}
+                md.append(f"| {r['round']} | cyclictest | {fmt(b.get('cycles'))} | {fmt(b.get('min_us'))} | {fmt(b.get('p50_us'))} | "
+                          f"{fmt(b.get('p99_us'))} | {fmt(b.get('p999_us'))} | {fmt(b.get('max_us'))} | late {fmt(b.get('late'))} |")
+                md.append(f"| {r['round']} | hil-plant | {fmt(a.get('count'))} | {fmt(a.get('min_us'))} | {fmt(a.get('p50_us'))} | "
+                          f"{fmt(a.get('p99_us'))} | {fmt(a.get('p999_us'))} | {fmt(a.get('max_us'))} | {fmt(a.get('overruns'))} |")
+                if "ratio" in r:
+                    q = r["ratio"]
+                    md.append(f"| {r['round']} | **ratio** | | | {fmt(q['p50'])} | {fmt(q['p99'])} | {fmt(q['p999'])} | {fmt(q['max'])} | |")
+            md.append("")
+        elif plant:
+            md += [f"hil-plant wake-up latency: not measured ({plant['not_run']}).", ""]
         if env.get("sweep"):
             md += ["Overrun sweep, rt-latency vs cyclictest at the same rate, all rounds added up (late = "
                    "wake-ups at least one period late; p99 and max: the worst round):", "",
@@ -227,11 +317,19 @@ def markdown(results):
                           f"{fmt(a.get('skipped'))} | {fmt(a.get('p99_us'))} | {fmt(a.get('max_us'))} | "
                           f"{fmt(b.get('cycles'))} | {fmt(b.get('late'))} | {fmt(b.get('p99_us'))} | {fmt(b.get('max_us'))} | "
                           f"{fmt(r['overruns_to_late'])} |")
+            plant_rows = [(r["rate_hz"], r.get("hil_plant")) for r in env["sweep"] if "hil_plant" in r]
+            if plant_rows:
+                md += ["", "hil-plant with hil-controller at the same rates (real-time mode, torque actuation):", "",
+                       "| rate [Hz] | plant cycles | overruns | skipped | max wake-up [us] |", "|---|---|---|---|---|"]
+                for rate_hz, v in plant_rows:
+                    v = v or {}
+                    md.append(f"| {rate_hz} | {fmt(v.get('cycles'))} | {fmt(v.get('overruns'))} | {fmt(v.get('skipped'))} | {fmt(v.get('max_us'))} |")
             h = env["highest_zero_overrun_hz"]
             def rate(v):
                 return f"{v} Hz" if v else f"none (not even {env['sweep'][0]['rate_hz']} Hz)"
             md += ["", f"Highest rate with zero overruns: rt-latency **{rate(h['rt_latency'])}**; "
-                   f"cyclictest with no wake-up a period late: {rate(h['cyclictest_no_late_wakeup'])}.", ""]
+                   f"cyclictest with no wake-up a period late: {rate(h['cyclictest_no_late_wakeup'])}"
+                   + (f"; hil-plant: **{rate(h['hil_plant'])}**" if "hil_plant" in h else "") + ".", ""]
     return "\n".join(md)
 
 

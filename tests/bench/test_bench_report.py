@@ -105,6 +105,63 @@ class Sweep(unittest.TestCase):
         self.assertIsNone(br.highest_clean_rate([{"rate_hz": 250, "rt_latency": None}], "rt_latency", "overruns"))
 
 
+def latency(p50_us, p99_us, max_us, count=1000):
+    return {"count": count, "min_ns": 1000, "mean_ns": p50_us * 1000, "p50_ns": p50_us * 1000,
+            "p99_ns": p99_us * 1000, "p999_ns": max_us * 1000, "max_ns": max_us * 1000}
+
+
+class HilProcesses(unittest.TestCase):
+    """The summaries hil-controller and hil-plant write (timing.response, timing.wake_latency)."""
+
+    def test_controller_cross_check_and_plant_against_cyclictest(self):
+        with tempfile.TemporaryDirectory() as d:
+            env = Path(d) / "sandbox"
+            (env / "hil-controller-torque").mkdir(parents=True)
+            (env / "conditions.json").write_text(conditions("sandbox", True))
+            (env / "can_rtt.jsonl").write_text("\n".join([
+                rtt("can_echo", 1, 50, 100, 400), rtt("hil-controller-torque", 1, 200, 800, 900),
+                rtt("hil-controller-esc", 1, 300, 900, 1000)]) + "\n")
+            (env / "hil-controller-torque" / "controller-summary.json").write_text(
+                json.dumps({"timing": {"response": latency(80, 500, 700, count=1200)}}))
+            plant = env / "plant"
+            for k, (p50, over) in enumerate([(40, 0), (60, 3)], start=1):
+                (plant / f"wake-{k}").mkdir(parents=True)
+                (plant / f"wake-{k}" / "plant-summary.json").write_text(json.dumps(
+                    {"timing": {"wake_latency": latency(p50, 2 * p50, 10 * p50), "overruns": over,
+                                "skipped_periods": 2 * over}}))
+                (plant / f"cyclictest-{k}.txt").write_text(cyclictest_hist({20: 50, 40: 49, 400: 1}))
+            (plant / "wake-3").mkdir()  # a round whose plant wrote no summary
+            (env / "sweep").mkdir()
+            for rate, over in [(250, 0), (500, 1)]:
+                us = 1_000_000 // rate
+                (env / "sweep" / f"rt-latency-{rate}-1.txt").write_text(rt_line(rate, 0, 0, us))
+                (plant / f"sweep-{rate}").mkdir()
+                (plant / f"sweep-{rate}" / "plant-summary.json").write_text(json.dumps(
+                    {"timing": {"wake_latency": latency(50, 90, 700, count=rate), "overruns": over,
+                                "skipped_periods": over}}))
+
+            e = br.load_env(env)
+            torque = e["can"]["summary"]["hil-controller-torque"]
+            self.assertEqual(torque["self_reported_response"]["p50_us"], 80.0)
+            self.assertEqual(torque["ratio_to_can_echo"]["p50"], 4.0)
+            self.assertNotIn("self_reported_response", e["can"]["summary"]["hil-controller-esc"])
+            wake = e["plant"]["wakeup"]
+            self.assertEqual([r["round"] for r in wake], [1, 2, 3])
+            # cyclictest's p50 from its histogram: rank 50 of 100 is in the 20 us bin.
+            self.assertEqual(wake[0]["cyclictest"]["p50_us"], 20)
+            self.assertEqual(wake[0]["cyclictest"]["p99_us"], 40)
+            self.assertEqual(wake[0]["ratio"]["p50"], 2.0)
+            self.assertEqual(wake[1]["hil_plant"]["overruns"], 3)
+            self.assertIsNone(wake[2]["hil_plant"])
+            self.assertNotIn("ratio", wake[2])
+            self.assertEqual([r["hil_plant"]["overruns"] for r in e["sweep"]], [0, 1])
+            self.assertEqual(e["highest_zero_overrun_hz"]["hil_plant"], 250)
+            md = br.markdown({"envs": {"sandbox": e}})
+            self.assertIn("| hil-controller-torque | 1200 | 80.00 |", md)
+            self.assertIn("| 2 | hil-plant | 1000 |", md)
+            self.assertIn("hil-plant: **250 Hz**", md)
+
+
 class WholeRun(unittest.TestCase):
     def make_run(self, root):
         sandbox = root / "sandbox"
