@@ -14,3 +14,5 @@ add_subdirectory(dds)
 add_subdirectory(sim)
 add_subdirectory(apps)
 add_subdirectory(bench)
+
+adrc_label_targets(unit vcan dds process threads nosan bench)
