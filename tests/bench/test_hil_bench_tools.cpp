@@ -203,8 +203,9 @@ TEST_F(HilBenchTools, CanRttMeasuresCanEcho) {
 // Given a responder that leaves out every 5th sample, then can_rtt counts exactly those as lost.
 TEST_F(HilBenchTools, CanRttCountsMissingAnswersAsLost) {
   TestResponder responder(iface_, TestResponder::Answer::torque, 5);
-  const RttRun r = run_rtt(iface_, {"-r", "500", "-n", "300", "--timeout-ms", "300", "--settle",
-                                    "0.5", "--warmup", "10"});
+  const RttRun r = run_rtt(iface_, {"-r", "500", "-n", "300", "--timeout-ms", "1000", "--settle",
+                                    "1.2", "--warmup", "10"});
+  // (settle > timeout: the last skipped samples are old enough to be lost, not "not yet").
   ASSERT_EQ(r.status, 0) << r.result.dump();
   EXPECT_EQ(r.result.at("lost").get<int>(), 60) << r.result.dump();
   EXPECT_EQ(r.result.at("answered").get<int>(), 240);
