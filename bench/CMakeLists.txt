@@ -1,3 +1,7 @@
+# bench/hil: the HIL bench's measurement programs (can_echo, can_rtt; scripts/bench-hil). Plain
+# programs, always built: their smoke tests (tests/bench) are part of the test suite.
+add_subdirectory(hil)
+
 # Google Benchmark programs, one folder per library (bench/<folder>/), each with a smoke test.
 # Off with -DADRC_BUILD_BENCHMARKS=OFF (the sanitizer builds do that).
 if(ADRC_BUILD_BENCHMARKS)
@@ -10,6 +14,7 @@ if(ADRC_BUILD_BENCHMARKS)
   endfunction()
   file(GLOB _adrc_bench_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
   list(SORT _adrc_bench_dirs)
+  list(REMOVE_ITEM _adrc_bench_dirs ${CMAKE_CURRENT_SOURCE_DIR}/hil)
   foreach(_dir ${_adrc_bench_dirs})
     if(IS_DIRECTORY ${_dir} AND EXISTS ${_dir}/CMakeLists.txt)
       add_subdirectory(${_dir})

@@ -14,5 +14,6 @@ add_subdirectory(dds)
 add_subdirectory(sim)
 add_subdirectory(hil)
 add_subdirectory(apps)
+add_subdirectory(bench)
 
-adrc_label_targets(unit vcan dds process threads nosan)
+adrc_label_targets(unit vcan dds process threads nosan bench)
