@@ -22,11 +22,17 @@ if(ADRC_BUILD_FUZZERS AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 # adrc_add_subdirectories(): add_subdirectory() for every folder below the current one that has a
-# CMakeLists.txt, in name order (apps/<program>/, tests/apps/<program>/, bench/<folder>/).
+# CMakeLists.txt, in name order (apps/<program>/, tests/apps/<program>/, bench/<folder>/), but
+# those named after EXCEPT.
 function(adrc_add_subdirectories)
+  cmake_parse_arguments(_arg "" "" "EXCEPT" ${ARGN})
   file(GLOB _dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
   list(SORT _dirs)
   foreach(_dir IN LISTS _dirs)
+    get_filename_component(_name ${_dir} NAME)
+    if(_name IN_LIST _arg_EXCEPT)
+      continue()
+    endif()
     if(IS_DIRECTORY ${_dir} AND EXISTS ${_dir}/CMakeLists.txt)
       add_subdirectory(${_dir})
     endif()
