@@ -1,3 +1,7 @@
+# bench/hil: the HIL bench's measurement programs (can_echo, can_rtt; scripts/bench-hil). Plain
+# programs, always built: their smoke tests (tests/bench) are part of the test suite.
+add_subdirectory(hil)
+
 # Google Benchmark programs, one folder per library (bench/<folder>/), each with a smoke test.
 # Off with -DADRC_BUILD_BENCHMARKS=OFF (the sanitizer builds do that).
 if(ADRC_BUILD_BENCHMARKS)
@@ -8,13 +12,7 @@ if(ADRC_BUILD_BENCHMARKS)
     add_test(NAME ${target}.smoke COMMAND ${target} --benchmark_min_time=0.001)
     set_tests_properties(${target}.smoke PROPERTIES LABELS bench)
   endfunction()
-  file(GLOB _adrc_bench_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
-  list(SORT _adrc_bench_dirs)
-  foreach(_dir ${_adrc_bench_dirs})
-    if(IS_DIRECTORY ${_dir} AND EXISTS ${_dir}/CMakeLists.txt)
-      add_subdirectory(${_dir})
-    endif()
-  endforeach()
+  adrc_add_subdirectories(EXCEPT hil)
   if(TARGET bench_rt)
     adrc_bench_smoke_test(bench_rt)
   endif()
