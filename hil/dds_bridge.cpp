@@ -1,5 +1,8 @@
 #include "hil/dds_bridge.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -188,6 +191,12 @@ void DdsNode<R>::stop() {
 
 template <class R>
 void DdsNode<R>::writer_body() noexcept {
+  if (config_.lockstep) {
+    // Lockstep keeps both RT threads busy; telemetry then takes what CPU is left, after the CSV
+    // drain (in User-Mode Linux it took the drain's share and the CSV lost records).
+    const sched_param idle{};
+    (void)pthread_setschedparam(pthread_self(), SCHED_IDLE, &idle);
+  }
   R r;
   std::uint64_t seq = 0;
   std::int64_t first_ns = 0;
@@ -230,7 +239,14 @@ void DdsNode<R>::take_references() noexcept {
     for (std::size_t i = 0; i < taken.count; ++i) {
       if (!buffer.valid(i)) continue;
       const dds::AttitudeReference& ref = buffer[i];
-      if (gate_.check(ref)) continue;  // counted; the last valid one stays in force
+      const std::optional<dds::Rejection> rejected = gate_.check(ref);
+      counters_.references_accepted.store(gate_.accepted(), std::memory_order_relaxed);
+      counters_.references_rejected.store(gate_.rejected(), std::memory_order_relaxed);
+      if (rejected) {  // counted; the last valid one stays in force
+        counters_.last_reject_reason.store(static_cast<std::uint8_t>(rejected->reason),
+                                           std::memory_order_relaxed);
+        continue;
+      }
       if (current_ && dds::same_request(ref, *current_)) continue;  // a repeat: no restart
       current_ = ref;
       reference_->write(to_command(ref, base_));
@@ -334,6 +350,38 @@ std::string dds_line(const DdsNode<R>& node) {
   return s;
 }
 
+template <class R>
+std::unique_ptr<DdsNode<R>> start_dds_node(const DdsOptions& options, std::int64_t period_ns,
+                                           bool lockstep, ReferenceMailbox* reference,
+                                           const ReferenceCommand& base) {
+  if (!options.enabled) return nullptr;
+  options.validate();  // a bad option is a usage error, not a DDS failure
+  typename DdsNode<R>::Config cfg;
+  cfg.options = options;
+  cfg.period_ns = period_ns;
+  cfg.lockstep = lockstep;
+  cfg.start_ns = dds::monotonic_ns();
+  try {
+    return std::make_unique<DdsNode<R>>(cfg, reference, base);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("DDS: ") + e.what() + " (" +
+                             dds::describe_bus(options.bus()) + "); --no-dds runs without it");
+  }
+}
+
+template <class R>
+Json dds_summary(const DdsNode<R>* node) {
+  return node != nullptr ? node->summary() : Json{{"enabled", false}};
+}
+
+template std::unique_ptr<DdsNode<ControllerRecord>> start_dds_node(const DdsOptions&, std::int64_t,
+                                                                   bool, ReferenceMailbox*,
+                                                                   const ReferenceCommand&);
+template std::unique_ptr<DdsNode<PlantRecord>> start_dds_node(const DdsOptions&, std::int64_t, bool,
+                                                              ReferenceMailbox*,
+                                                              const ReferenceCommand&);
+template Json dds_summary(const DdsNode<ControllerRecord>*);
+template Json dds_summary(const DdsNode<PlantRecord>*);
 template std::string dds_line(const DdsNode<ControllerRecord>&);
 template std::string dds_line(const DdsNode<PlantRecord>&);
 template class DdsNode<ControllerRecord>;

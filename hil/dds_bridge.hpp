@@ -5,7 +5,8 @@
 //                  (hil/telemetry_tap.hpp: every N-th record, one try_push, drops counted), and
 //                  writes them: Telemetry (controller) or PlantTruth (plant). It sleeps on a
 //                  Doorbell the RT side rings after a push, so a sample leaves within
-//                  microseconds. Telemetry's DDS source timestamp is the RT push time (the
+//                  microseconds (realtime; in lockstep it polls every 10 ms instead, at
+//                  SCHED_IDLE: the CSV log comes first when the RT threads leave little CPU). Telemetry's DDS source timestamp is the RT push time (the
 //                  record's sent_ns, CLOCK_MONOTONIC, shifted once to the wall clock): the latency
 //                  a subscriber measures is RT push -> reception.
 //   status thread  a WaitSet on the AttitudeReference reader (controller only) and a guard
@@ -25,6 +26,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <thread>
 
@@ -65,9 +67,10 @@ struct DdsOptions {
                                             // vehicle whose references the controller accepts
   std::uint32_t telemetry_decimation = 1;   // --telemetry-decimation N: every N-th cycle
   double status_rate_hz = 10.0;             // BenchStatus, in [3, 1000] (lease 1 s)
-  // --telemetry-queue: the writer's SpscQueue, a power of two in [16, 2^20]; 8192 rides out
-  // 8 s of a descheduled writer at 1 kHz (32 s at 250 Hz).
-  std::size_t queue_capacity = 8192;
+  // --telemetry-queue: the writer's SpscQueue, a power of two in [16, 2^20]. 2048 rides out 2 s
+  // of a descheduled writer at 1 kHz (8 s at 250 Hz) in about 1 MB, next to the CSV queue's 4 MB
+  // (both are allocated before mlockall, whose limit is 8 MiB for ordinary users).
+  std::size_t queue_capacity = 2048;
   // TEST ONLY (--test-stall-dds-ms): the writer thread sleeps this long once, 1 s after its
   // first sample, to show that the RT loop does not wait for it (its queue's drops count).
   std::int64_t test_stall_ms = 0;
@@ -85,7 +88,10 @@ struct DdsNodeCounters {
   std::atomic<std::uint64_t> status_written{0};
   std::atomic<std::uint64_t> status_errors{0};
   std::atomic<std::uint64_t> references_forwarded{0};  // new requests into the mailbox
-  std::atomic<std::uint64_t> stalls{0};                // test stalls done
+  std::atomic<std::uint32_t> references_accepted{0};   // the gate's counts, mirrored
+  std::atomic<std::uint32_t> references_rejected{0};
+  std::atomic<std::uint8_t> last_reject_reason{0};  // dds::RejectReason
+  std::atomic<std::uint64_t> stalls{0};             // test stalls done
 };
 
 template <class R>
@@ -124,9 +130,12 @@ class DdsNode {
   DdsNode(const DdsNode&) = delete;
   DdsNode& operator=(const DdsNode&) = delete;
 
-  // For the RT loop's set_telemetry_tap(). Not RT-safe (call before the loop starts).
+  // For the RT loop's set_telemetry_tap(). Not RT-safe (call before the loop starts). In lockstep
+  // the tap does not ring: time is not real there, and a wake-up per sample would only cost CPU
+  // (in User-Mode Linux a context switch costs about a millisecond); the writer polls every 10 ms.
   TelemetryTap<R> tap() noexcept {
-    return TelemetryTap<R>(&queue_, config_.options.telemetry_decimation, &bell_, &loop_status_);
+    return TelemetryTap<R>(&queue_, config_.options.telemetry_decimation,
+                           config_.lockstep ? nullptr : &bell_, &loop_status_);
   }
   // Writes what is queued, publishes the last BenchStatus, joins. Idempotent. Call it after the
   // RT thread has ended, so that the last status carries its final counters.
@@ -134,7 +143,7 @@ class DdsNode {
 
   std::uint64_t telemetry_dropped() const noexcept { return queue_.dropped(); }
   const DdsNodeCounters& counters() const noexcept { return counters_; }
-  // After stop(): the gate's counters (controller).
+  // After stop() (while running: counters()): the gate's counters (controller).
   const dds::ReferenceGate& gate() const noexcept { return gate_; }
   const dds::BusConfig& bus_config() const noexcept { return bus_.config(); }
   // The Telemetry / PlantTruth writer (matched readers, e.g. to wait for a subscriber).
@@ -175,6 +184,17 @@ class DdsNode {
 // the controller), appended to the process's summary line. After stop().
 template <class R>
 std::string dds_line(const DdsNode<R>& node);
+
+// The DDS side of a process as its main starts it: nullptr with --no-dds; otherwise a running
+// DdsNode (start_ns: now). Throws std::invalid_argument on a bad option, std::runtime_error
+// "DDS: <why> (domain .., CYCLONEDDS_URI=..); --no-dds runs without it" when DDS cannot start.
+template <class R>
+std::unique_ptr<DdsNode<R>> start_dds_node(const DdsOptions& options, std::int64_t period_ns,
+                                           bool lockstep, ReferenceMailbox* reference,
+                                           const ReferenceCommand& base);
+// The summary's "dds" part: node->summary(), or {"enabled": false} for nullptr. After stop().
+template <class R>
+Json dds_summary(const DdsNode<R>* node);
 
 extern template class DdsNode<ControllerRecord>;
 extern template class DdsNode<PlantRecord>;

@@ -58,22 +58,11 @@ int run(const Options& o, const adrc::sim::ScenarioConfig& scenario) {
   loop_cfg.warmup_samples = o.warmup;
   loop_cfg.lockstep = o.node.lockstep;
   hil::ControllerLoop loop(node, bus, queue, loop_cfg);
-  std::optional<hil::DdsNode<hil::ControllerRecord>> dds;
-  if (o.dds.enabled) {
-    hil::DdsNode<hil::ControllerRecord>::Config dds_cfg;
-    dds_cfg.options = o.dds;
-    dds_cfg.period_ns = loop_cfg.period_ns;
-    dds_cfg.lockstep = o.node.lockstep;
-    dds_cfg.start_ns = adrc::rt::monotonic_now_ns();
-    try {
-      dds.emplace(dds_cfg, &reference, hil::to_command(cfg.controller.reference));
-    } catch (const std::exception& e) {
-      throw std::runtime_error(std::string("DDS: ") + e.what() + " (" +
-                               adrc::dds::describe_bus(o.dds.bus()) +
-                               "); --no-dds runs without it");
-    }
-    loop.set_telemetry_tap(dds->tap());
-  }
+  const std::unique_ptr<hil::DdsNode<hil::ControllerRecord>> dds =
+      hil::start_dds_node<hil::ControllerRecord>(o.dds, loop_cfg.period_ns, o.node.lockstep,
+                                                 &reference,
+                                                 hil::to_command(cfg.controller.reference));
+  if (dds) loop.set_telemetry_tap(dds->tap());
 
   hil::RunInfo info =
       hil::run_info("hil-controller", scenario.name, scenario.source, o.mode, o.iface, o.node.fd,
@@ -89,7 +78,7 @@ int run(const Options& o, const adrc::sim::ScenarioConfig& scenario) {
   if (dds) dds->stop();
   hil::Json summary =
       hil::controller_summary(info, thread.report(), node, loop.result(), bus, queue.dropped());
-  summary["dds"] = dds ? dds->summary() : hil::Json{{"enabled", false}};
+  summary["dds"] = hil::dds_summary(dds.get());
   hil::write_json(o.log_dir + "/controller-summary.json", summary);
   std::string line = hil::controller_line(info, node, loop.result());
   if (dds) line += hil::dds_line(*dds);

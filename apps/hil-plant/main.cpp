@@ -77,22 +77,9 @@ int run(const Options& o, const adrc::sim::ScenarioConfig& scenario) {
   loop_cfg.lockstep_retries = o.lockstep_retries;
   loop_cfg.warmup_steps = o.warmup;
   hil::PlantLoop loop(node, bus, queue, loop_cfg);
-  std::optional<hil::DdsNode<hil::PlantRecord>> dds;
-  if (o.dds.enabled) {
-    hil::DdsNode<hil::PlantRecord>::Config dds_cfg;
-    dds_cfg.options = o.dds;
-    dds_cfg.period_ns = loop_cfg.period_ns;
-    dds_cfg.lockstep = o.node.lockstep;
-    dds_cfg.start_ns = adrc::rt::monotonic_now_ns();
-    try {
-      dds.emplace(dds_cfg, nullptr, hil::ReferenceCommand{});
-    } catch (const std::exception& e) {
-      throw std::runtime_error(std::string("DDS: ") + e.what() + " (" +
-                               adrc::dds::describe_bus(o.dds.bus()) +
-                               "); --no-dds runs without it");
-    }
-    loop.set_telemetry_tap(dds->tap());
-  }
+  const std::unique_ptr<hil::DdsNode<hil::PlantRecord>> dds = hil::start_dds_node<hil::PlantRecord>(
+      o.dds, loop_cfg.period_ns, o.node.lockstep, nullptr, hil::ReferenceCommand{});
+  if (dds) loop.set_telemetry_tap(dds->tap());
 
   hil::RunInfo info =
       hil::run_info("hil-plant", scenario.name, scenario.source, o.mode, o.iface, o.node.fd,
@@ -109,7 +96,7 @@ int run(const Options& o, const adrc::sim::ScenarioConfig& scenario) {
   drain.stop();
   if (dds) dds->stop();
   hil::Json summary = hil::plant_summary(info, thread.report(), node, r, bus, queue.dropped());
-  summary["dds"] = dds ? dds->summary() : hil::Json{{"enabled", false}};
+  summary["dds"] = hil::dds_summary(dds.get());
   hil::write_json(o.log_dir + "/plant-summary.json", summary);
   std::string line = hil::plant_line(info, node, r);
   if (dds) line += hil::dds_line(*dds);

@@ -3,6 +3,7 @@
 // the tools. Given a DdsNode,
 //   - every record offered arrives as Telemetry, in order, with the sample counter +1, and with
 //     decimation N every N-th record; the source time stamp is the RT push;
+//   - a reference written before the node started is taken (transient-local);
 //   - a valid reference reaches the RT thread's mailbox once (repeats do not restart it); NaN,
 //     non-unit, out-of-limit and wrong-vehicle references are rejected, counted, and BenchStatus
 //     shows the counts and the last reason, while the mailbox keeps the valid one;
@@ -148,7 +149,7 @@ TEST_F(DdsNodeTest, InvalidReferencesAreCountedAndTheValidOneStays) {
   // The same request again (new seq): accepted, not forwarded (no restart).
   valid.seq = 2;
   ASSERT_TRUE(refs.write(valid).ok());
-  ASSERT_TRUE(wait_until([&] { return node.gate().accepted() == 2; }, 5s));
+  ASSERT_TRUE(wait_until([&] { return node.counters().references_accepted.load() == 2; }, 5s));
 
   // The invalid ones, in turn; the last reason is that of the last one.
   struct Bad {
@@ -175,8 +176,9 @@ TEST_F(DdsNodeTest, InvalidReferencesAreCountedAndTheValidOneStays) {
   for (std::size_t i = 0; i < bad.size(); ++i) {
     bad[i].ref.seq = static_cast<std::uint32_t>(10 + i);
     ASSERT_TRUE(refs.write(bad[i].ref).ok());
-    ASSERT_TRUE(wait_until([&] { return node.gate().rejected() == i + 1; }, 5s)) << i;
-    EXPECT_EQ(node.gate().last_rejection()->reason, static_cast<dds::RejectReason>(bad[i].reason));
+    ASSERT_TRUE(wait_until([&] { return node.counters().references_rejected.load() == i + 1; }, 5s))
+        << i;
+    EXPECT_EQ(node.counters().last_reject_reason.load(), static_cast<std::uint8_t>(bad[i].reason));
     // BenchStatus tells at once: the count and this reason.
     std::vector<dds::BenchStatus> st;
     EXPECT_TRUE(wait_until(
@@ -198,9 +200,31 @@ TEST_F(DdsNodeTest, InvalidReferencesAreCountedAndTheValidOneStays) {
   EXPECT_EQ(got.seq, 1u);
   EXPECT_EQ(node.counters().references_forwarded.load(), 1u);
   node.stop();
+  EXPECT_EQ(node.gate().rejected(), 5u);  // after stop(): the gate itself
+  EXPECT_EQ(node.gate().last_rejection()->reason, dds::RejectReason::kWrongVehicle);
   const Json j = node.summary();
   EXPECT_EQ(j["references"]["rejected"], 5);
   EXPECT_EQ(j["references"]["forwarded"], 1);
+}
+
+TEST_F(DdsNodeTest, AReferenceSentBeforeTheControllerStartedIsTaken) {
+  auto cfg = config("late");
+  dds::Bus bus(cfg.options.bus());
+  auto refs = bus.writer<dds::AttitudeReference>();
+  // Given a reference written while no controller exists (transient-local keeps it),
+  dds::AttitudeReference r = dds::make_constant_rate_reference(7, {0.1, 0, 0});
+  r.seq = 9;
+  ASSERT_TRUE(refs.write(r).ok());
+  // when the controller's DDS side starts afterwards,
+  ReferenceMailbox mailbox;
+  DdsNode<ControllerRecord> node(cfg, &mailbox, ReferenceCommand{});
+  // then it takes that reference.
+  ASSERT_TRUE(wait_until([&] { return node.counters().references_forwarded.load() == 1; }, 10s));
+  ReferenceCommand got;
+  ASSERT_TRUE(mailbox.read(got));
+  EXPECT_EQ(got.seq, 9u);
+  EXPECT_EQ(got.kind, static_cast<std::uint8_t>(control::ReferenceKind::sinusoid));
+  EXPECT_EQ(got.offset_rad_s[0], 0.1);
 }
 
 TEST_F(DdsNodeTest, BenchStatusAtTenHertzWithTheLoopsCounters) {

@@ -113,7 +113,9 @@ TEST_F(HilDds, InvalidReferencesAreRejectedCountedAndTheValidOneKept) {
   dds::Bus bus(bus_);
   auto telemetry = bus.reader<dds::Telemetry>();
   auto status = bus.reader<dds::BenchStatus>();
-  ChildProcess controller(controller_argv(dir / "c", {}), (dir / "controller.out").string());
+  // (a deep queue: the sandbox's writer thread falls behind while hil-reference starts up)
+  ChildProcess controller(controller_argv(dir / "c", {"--telemetry-queue", "8192"}),
+                          (dir / "controller.out").string());
   ChildProcess plant(plant_argv(dir / "p", {"--no-dds"}), (dir / "plant.out").string());
   // Given the loop closed and publishing,
   ASSERT_TRUE(wait_for_armed_telemetry(telemetry, 250, 60s))
