@@ -6,9 +6,10 @@
 //                  writes them: Telemetry (controller) or PlantTruth (plant). It sleeps on a
 //                  Doorbell the RT side rings after a push, so a sample leaves within
 //                  microseconds (realtime; in lockstep it polls every 10 ms instead, at
-//                  SCHED_IDLE: the CSV log comes first when the RT threads leave little CPU). Telemetry's DDS source timestamp is the RT push time (the
-//                  record's sent_ns, CLOCK_MONOTONIC, shifted once to the wall clock): the latency
-//                  a subscriber measures is RT push -> reception.
+//                  SCHED_IDLE: the CSV log comes first when the RT threads leave little CPU).
+//                  Telemetry's DDS source timestamp is the RT push time (the record's sent_ns,
+//                  CLOCK_MONOTONIC, shifted once to the wall clock): the latency a subscriber
+//                  measures is RT push -> reception.
 //   status thread  a WaitSet on the AttitudeReference reader (controller only) and a guard
 //                  condition; every reference is validated (dds::ReferenceGate: vehicle id, mode,
 //                  finite, unit within a tolerance, tilt / rate / acceleration / frequency
