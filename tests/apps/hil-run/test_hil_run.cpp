@@ -162,8 +162,16 @@ TEST_F(HilRun, LockstepPaperMeetsTheOfflineThresholdsAndMatchesHilSimWithinTheWi
 
 void expect_realtime_run(const std::string& iface, const std::string& actuation) {
   const test::ScratchDir dir("realtime-" + actuation);
-  std::vector<std::string> more = {"--mode",  "realtime", "--actuation",
-                                   actuation, "--set",    "duration_s=20"};
+  // The IMU timeout is 50 periods (200 ms) here, not the default 20: a loaded host stalls the
+  // User-Mode Linux guest for up to ~90 ms, which is not what this test is about (the failsafe's
+  // timing is the kill tests' subject, tests/apps/hil-controller).
+  std::vector<std::string> more = {"--mode",
+                                   "realtime",
+                                   "--actuation",
+                                   actuation,
+                                   "--set",
+                                   "duration_s=20",
+                                   "--controller-arg=--imu-timeout-periods=50"};
   for (const std::string& s : test::rate_overrides()) {
     more.push_back("--set");
     more.push_back(s);
