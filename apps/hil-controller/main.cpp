@@ -45,23 +45,24 @@ int run(const Options& o, const adrc::sim::ScenarioConfig& scenario) {
   const hil::ControllerNodeConfig cfg = hil::controller_node_config(scenario, o.node);
   hil::ShutdownSignals signals;  // before any thread
   hil::make_log_dir(o.log_dir);
+  hil::ControllerLoopConfig loop_cfg;
+  loop_cfg.period_ns = static_cast<std::int64_t>(std::llround(cfg.controller.period_s * 1e9));
+  loop_cfg.warmup_samples = o.warmup;
+  loop_cfg.lockstep = o.node.lockstep;
+  // The reference input: the scenario's, until DDS brings a valid AttitudeReference.
+  hil::ReferenceMailbox reference(hil::to_command(cfg.controller.reference));
+  // DDS first: a DDS failure is reported as such, whatever the bus.
+  const std::unique_ptr<hil::DdsNode<hil::ControllerRecord>> dds =
+      hil::start_dds_node<hil::ControllerRecord>(o.dds, loop_cfg.period_ns, o.node.lockstep,
+                                                 &reference,
+                                                 hil::to_command(cfg.controller.reference));
   hil::Bus bus = hil::Bus::open(o.iface, hil::BusRole::controller, o.node.fd);
   hil::CsvSink<hil::ControllerRecord> csv(o.log_dir + "/controller.csv");
   adrc::rt::SpscQueue<hil::ControllerRecord> queue(8192);
   hil::RecordDrain<hil::ControllerRecord> drain(queue, {&csv});
   hil::ControllerNode node(cfg, adrc::rt::monotonic_now_ns());
-  // The reference input (DDS writes it in the next issue); it starts with the scenario's.
-  hil::ReferenceMailbox reference(hil::to_command(cfg.controller.reference));
   node.set_reference_input(&reference);
-  hil::ControllerLoopConfig loop_cfg;
-  loop_cfg.period_ns = static_cast<std::int64_t>(std::llround(cfg.controller.period_s * 1e9));
-  loop_cfg.warmup_samples = o.warmup;
-  loop_cfg.lockstep = o.node.lockstep;
   hil::ControllerLoop loop(node, bus, queue, loop_cfg);
-  const std::unique_ptr<hil::DdsNode<hil::ControllerRecord>> dds =
-      hil::start_dds_node<hil::ControllerRecord>(o.dds, loop_cfg.period_ns, o.node.lockstep,
-                                                 &reference,
-                                                 hil::to_command(cfg.controller.reference));
   if (dds) loop.set_telemetry_tap(dds->tap());
 
   hil::RunInfo info =

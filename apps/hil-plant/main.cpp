@@ -55,14 +55,17 @@ int run(const Options& o, const adrc::sim::ScenarioConfig& scenario) {
   const hil::PlantNodeConfig cfg = hil::plant_node_config(scenario, o.node);
   hil::ShutdownSignals signals;  // before any thread
   hil::make_log_dir(o.log_dir);
+  hil::PlantLoopConfig loop_cfg;
+  loop_cfg.mode = o.node.lockstep ? hil::PlantRunMode::lockstep : hil::PlantRunMode::realtime;
+  loop_cfg.period_ns = static_cast<std::int64_t>(std::llround(cfg.step_period_s * 1e9));
+  // DDS first: a DDS failure is reported as such, whatever the bus.
+  const std::unique_ptr<hil::DdsNode<hil::PlantRecord>> dds = hil::start_dds_node<hil::PlantRecord>(
+      o.dds, loop_cfg.period_ns, o.node.lockstep, nullptr, hil::ReferenceCommand{});
   hil::Bus bus = hil::Bus::open(o.iface, hil::BusRole::plant, o.node.fd);
   hil::CsvSink<hil::PlantRecord> csv(o.log_dir + "/plant.csv");
   adrc::rt::SpscQueue<hil::PlantRecord> queue(8192);
   hil::RecordDrain<hil::PlantRecord> drain(queue, {&csv});
   hil::PlantNode node(cfg);
-  hil::PlantLoopConfig loop_cfg;
-  loop_cfg.mode = o.node.lockstep ? hil::PlantRunMode::lockstep : hil::PlantRunMode::realtime;
-  loop_cfg.period_ns = static_cast<std::int64_t>(std::llround(cfg.step_period_s * 1e9));
   const double duration = o.duration_s.value_or(scenario.duration_s);
   if (o.node.lockstep) {
     loop_cfg.steps =
@@ -77,8 +80,6 @@ int run(const Options& o, const adrc::sim::ScenarioConfig& scenario) {
   loop_cfg.lockstep_retries = o.lockstep_retries;
   loop_cfg.warmup_steps = o.warmup;
   hil::PlantLoop loop(node, bus, queue, loop_cfg);
-  const std::unique_ptr<hil::DdsNode<hil::PlantRecord>> dds = hil::start_dds_node<hil::PlantRecord>(
-      o.dds, loop_cfg.period_ns, o.node.lockstep, nullptr, hil::ReferenceCommand{});
   if (dds) loop.set_telemetry_tap(dds->tap());
 
   hil::RunInfo info =

@@ -56,3 +56,12 @@ target_compile_definitions(test_hil_dds_processes PRIVATE
 add_dependencies(test_hil_dds_processes hil-controller hil-plant hil-reference hil-telemetry)
 adrc_target_defaults(test_hil_dds_processes)
 adrc_gtest(test_hil_dds_processes LABELS vcan dds process PROPERTIES RUN_SERIAL TRUE TIMEOUT 900)
+
+#   test_hil_dds_usage    DDS start-up failure, --no-dds, bad DDS options, --help, no bus    dds;process
+add_executable(test_hil_dds_usage test_dds_usage.cpp)
+target_link_libraries(test_hil_dds_usage PRIVATE adrc_dds_test_support GTest::gtest_main)
+target_compile_definitions(test_hil_dds_usage PRIVATE ADRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HIL_CONTROLLER_EXE="$<TARGET_FILE:hil-controller>" HIL_PLANT_EXE="$<TARGET_FILE:hil-plant>")
+add_dependencies(test_hil_dds_usage hil-controller hil-plant)
+adrc_target_defaults(test_hil_dds_usage)
+adrc_gtest(test_hil_dds_usage LABELS dds process)
