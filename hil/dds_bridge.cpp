@@ -141,6 +141,7 @@ void DdsOptions::validate() const {
     throw std::invalid_argument("--telemetry-queue " + std::to_string(queue_capacity) +
                                 " is not a power of two in [16, 1048576]");
   }
+  reference_limits.validate();  // names the field, its value and the range
   if (test_stall_ms < 0 || test_stall_ms > 600'000) {
     throw std::invalid_argument("--test-stall-dds-ms " + std::to_string(test_stall_ms) +
                                 " out of range [0, 600000]");
@@ -157,7 +158,7 @@ DdsNode<R>::DdsNode(const Config& config, ReferenceMailbox* reference, const Ref
       waitset_(bus_.participant()),
       queue_(config.options.queue_capacity),
       gate_([&] {
-        dds::ReferenceLimits l = config.limits;
+        dds::ReferenceLimits l = config.options.reference_limits;
         l.vehicle_id = config.options.vehicle_id;
         return l;
       }()),

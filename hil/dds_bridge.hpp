@@ -72,6 +72,8 @@ struct DdsOptions {
   // of a descheduled writer at 1 kHz (8 s at 250 Hz) in about 1 MB, next to the CSV queue's 4 MB
   // (both are allocated before mlockall, whose limit is 8 MiB for ordinary users).
   std::size_t queue_capacity = 2048;
+  // The controller's reference limits (--reference-max-*); vehicle_id is set from vehicle_id.
+  dds::ReferenceLimits reference_limits;
   // TEST ONLY (--test-stall-dds-ms): the writer thread sleeps this long once, 1 s after its
   // first sample, to show that the RT loop does not wait for it (its queue's drops count).
   std::int64_t test_stall_ms = 0;
@@ -117,7 +119,6 @@ class DdsNode {
 
   struct Config {
     DdsOptions options;
-    dds::ReferenceLimits limits;         // vehicle_id is overwritten with options.vehicle_id
     std::int64_t period_ns = 1'000'000;  // the loop's period (PlantTruth stamps)
     bool lockstep = false;
     std::int64_t start_ns = 0;  // the process's start, CLOCK_MONOTONIC (uptime)

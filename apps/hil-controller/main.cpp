@@ -142,7 +142,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--warmup", o.warmup, "samples before the RT loop's allocations are counted")
       ->capture_default_str();
-  adrc::hil::add_dds_options(app, o.dds, o.dds_bus, "Telemetry");
+  adrc::hil::add_dds_options(app, o.dds, o.dds_bus, "Telemetry", /*references=*/true);
   CLI11_PARSE(app, argc, argv);
   o.node.lockstep = o.mode == "lockstep";
   o.node.node_id = static_cast<std::uint8_t>(o.node_id);

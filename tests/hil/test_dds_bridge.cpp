@@ -228,6 +228,12 @@ TEST(DdsBridge, OptionsOutOfRangeAreRefusedWithTheirValue) {
   d.queue_capacity = 1000;
   refuses(d, "--telemetry-queue 1000");
   d = o;
+  d.reference_limits.max_tilt_rad = 0.0;
+  refuses(d, "max_tilt_rad");
+  d = o;
+  d.reference_limits.unit_tolerance = 0.9;
+  refuses(d, "unit_tolerance");
+  d = o;
   d.domain = 231;
   refuses(d, "domain id 231");
   d = o;

@@ -207,6 +207,28 @@ TEST_F(DdsNodeTest, InvalidReferencesAreCountedAndTheValidOneStays) {
   EXPECT_EQ(j["references"]["forwarded"], 1);
 }
 
+TEST_F(DdsNodeTest, TheConfiguredLimitsAreTheOnesApplied) {
+  auto cfg = config("limits");
+  cfg.options.reference_limits.max_tilt_rad = 15.0 * M_PI / 180.0;
+  ReferenceMailbox mailbox;
+  DdsNode<ControllerRecord> node(cfg, &mailbox, ReferenceCommand{});
+  dds::Bus bus(cfg.options.bus());
+  auto refs = bus.writer<dds::AttitudeReference>();
+  ASSERT_TRUE(refs.wait_for_readers(1, 10s));
+  // Given a 15 degree tilt limit: a 20 degree target is rejected, a 10 degree one accepted.
+  for (const double deg : {20.0, 10.0}) {
+    const double h = 0.5 * deg * M_PI / 180.0;
+    ASSERT_TRUE(refs.write(dds::make_attitude_reference(7, {std::cos(h), std::sin(h), 0, 0})).ok());
+  }
+  ASSERT_TRUE(wait_until([&] { return node.counters().references_forwarded.load() == 1; }, 5s));
+  EXPECT_EQ(node.counters().references_rejected.load(), 1u);
+  EXPECT_EQ(node.counters().last_reject_reason.load(),
+            static_cast<std::uint8_t>(dds::RejectReason::kTiltLimit));
+  ReferenceCommand got;
+  ASSERT_TRUE(mailbox.read(got));
+  EXPECT_NEAR(got.q_WT[1], std::sin(0.5 * 10.0 * M_PI / 180.0), 1e-15);
+}
+
 TEST_F(DdsNodeTest, AReferenceSentBeforeTheControllerStartedIsTaken) {
   auto cfg = config("late");
   dds::Bus bus(cfg.options.bus());

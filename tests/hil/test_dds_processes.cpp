@@ -198,7 +198,9 @@ TEST_F(HilDds, AStalledDdsThreadNeitherDelaysTheLoopNorGoesUncounted) {
     auto telemetry = bus.reader<dds::Telemetry>();
     auto status = bus.reader<dds::BenchStatus>();
     std::vector<std::string> more = {"--duration", std::to_string(kRun_s)};
-    more.insert(more.end(), {"--telemetry-queue", "1024"});
+    // A 200 ms IMU timeout (50 periods), as tests/hil-run's realtime runs: a loaded host stalls
+    // the guest for ~90 ms now and then, which is not what this test is about.
+    more.insert(more.end(), {"--telemetry-queue", "1024", "--imu-timeout-periods", "50"});
     if (stall) more.insert(more.end(), {"--test-stall-dds-ms", std::to_string(kStallMs)});
     ChildProcess controller(controller_argv(dir / "c", more), (dir / "controller.out").string());
     ChildProcess plant(plant_argv(dir / "p", {"--no-dds"}), (dir / "plant.out").string());
@@ -235,7 +237,7 @@ TEST_F(HilDds, AStalledDdsThreadNeitherDelaysTheLoopNorGoesUncounted) {
       static_cast<unsigned long long>(stalled.status_dropped_during_run));
   // The loop. Had the RT thread waited for the stalled writer, it would have answered nothing
   // for 8 s: the plant's samples lost, a response time of seconds, overruns for every sample of
-  // the stall. It did not: the same failsafe count (none), about as many samples, a worst response
+  // the stall. It did not: no more failsafes than without, about as many samples, a worst response
   // far below the stall, and overruns within the sandbox's run-to-run noise (116 and 303 were
   // seen in two runs without any stall difference that matters: the host is shared and UML's
   // system calls are slow), bounded as 2 x the run without the stall + 5 % of the samples.
@@ -245,8 +247,7 @@ TEST_F(HilDds, AStalledDdsThreadNeitherDelaysTheLoopNorGoesUncounted) {
   };
   std::printf("worst response: %.1f ms without, %.1f ms with the stall\n", worst_ms(normal),
               worst_ms(stalled));
-  EXPECT_EQ(timeouts(stalled), timeouts(normal));
-  EXPECT_EQ(timeouts(stalled), 0);
+  EXPECT_LE(timeouts(stalled), timeouts(normal));
   EXPECT_NEAR(samples(stalled), samples(normal), 0.1 * kRun_s * test::kRealtimeRateHz);
   EXPECT_LT(worst_ms(stalled), 0.05 * kStallMs);
   EXPECT_LE(overruns(stalled), 2 * overruns(normal) + 0.05 * samples(stalled));

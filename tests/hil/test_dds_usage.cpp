@@ -79,6 +79,17 @@ TEST_F(HilDdsUsage, BadDdsOptionsAreRefusedWithTheirValue) {
       EXPECT_EQ(r.exit_code, 2) << exe << " " << c.text << ": " << r.err;
       EXPECT_NE(r.err.find(c.text), std::string::npos) << r.err;
     }
+    if (exe == HIL_CONTROLLER_EXE) {  // the reference limits: the controller's only
+      const adrc::test::RunResult r =
+          adrc::test::run(argv_of(exe, {"--reference-max-rate", "-1"}), 60s);
+      EXPECT_EQ(r.exit_code, 2) << r.err;
+      EXPECT_NE(r.err.find("max_rate_rad_s"), std::string::npos) << r.err;
+      EXPECT_NE(adrc::test::run(argv_of(exe, {"--reference-max-tilt-deg", "200"}), 60s).exit_code,
+                0);
+    } else {
+      EXPECT_NE(adrc::test::run(argv_of(exe, {"--reference-max-rate", "1"}), 60s).exit_code, 0)
+          << "hil-plant takes no references";
+    }
     // Out of CLI11's ranges: usage errors (CLI11's exit code, not 0).
     for (const std::vector<std::string>& a : std::vector<std::vector<std::string>>{
              {"--telemetry-decimation", "0"}, {"--domain", "231"}, {"--vehicle-id", "70000"}}) {
@@ -97,6 +108,9 @@ TEST_F(HilDdsUsage, HelpListsTheDdsOptions) {
          {"--no-dds", "--domain", "--topic-prefix", "--vehicle-id", "--telemetry-decimation",
           "--telemetry-queue", "--test-stall-dds-ms", "TEST ONLY"})
       EXPECT_NE(r.out.find(opt), std::string::npos) << exe << " " << opt;
+    EXPECT_EQ(r.out.find("--reference-max-tilt-deg") != std::string::npos,
+              exe == HIL_CONTROLLER_EXE)
+        << exe;
   }
 }
 
