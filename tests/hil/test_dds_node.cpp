@@ -215,15 +215,19 @@ TEST_F(DdsNodeTest, TheConfiguredLimitsAreTheOnesApplied) {
   dds::Bus bus(cfg.options.bus());
   auto refs = bus.writer<dds::AttitudeReference>();
   ASSERT_TRUE(refs.wait_for_readers(1, 10s));
-  // Given a 15 degree tilt limit: a 20 degree target is rejected, a 10 degree one accepted.
-  for (const double deg : {20.0, 10.0}) {
+  // Given a 15 degree tilt limit: a 20 degree target is rejected, a 10 degree one accepted (one
+  // after the other: the reader keeps the last sample of the vehicle only).
+  const auto target = [](double deg) {
     const double h = 0.5 * deg * M_PI / 180.0;
-    ASSERT_TRUE(refs.write(dds::make_attitude_reference(7, {std::cos(h), std::sin(h), 0, 0})).ok());
-  }
-  ASSERT_TRUE(wait_until([&] { return node.counters().references_forwarded.load() == 1; }, 5s));
-  EXPECT_EQ(node.counters().references_rejected.load(), 1u);
+    return dds::make_attitude_reference(7, {std::cos(h), std::sin(h), 0, 0});
+  };
+  ASSERT_TRUE(refs.write(target(20.0)).ok());
+  ASSERT_TRUE(wait_until([&] { return node.counters().references_rejected.load() == 1; }, 5s));
   EXPECT_EQ(node.counters().last_reject_reason.load(),
             static_cast<std::uint8_t>(dds::RejectReason::kTiltLimit));
+  ASSERT_TRUE(refs.write(target(10.0)).ok());
+  ASSERT_TRUE(wait_until([&] { return node.counters().references_forwarded.load() == 1; }, 5s));
+  EXPECT_EQ(node.counters().references_rejected.load(), 1u);
   ReferenceCommand got;
   ASSERT_TRUE(mailbox.read(got));
   EXPECT_NEAR(got.q_WT[1], std::sin(0.5 * 10.0 * M_PI / 180.0), 1e-15);
