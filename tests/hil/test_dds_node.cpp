@@ -302,22 +302,25 @@ TEST_F(DdsNodeTest, AStalledWriterNeverHoldsTheProducerAndItsDropsAreCounted) {
   ASSERT_TRUE(wait_until([&] { return status.matched_writers().count > 0; }, 10s));
   TelemetryTap<ControllerRecord> tap = node.tap();
   // 4 s of records at 1 kHz from this "RT" thread; the writer stalls 1.5 s after 1 s.
-  std::int64_t worst_offer_ns = 0;
+  std::vector<std::int64_t> offer_ns(4000);
   const auto start = std::chrono::steady_clock::now();
-  for (std::uint64_t k = 0; k < 4000; ++k) {
+  for (std::uint64_t k = 0; k < offer_ns.size(); ++k) {
     std::this_thread::sleep_until(start + std::chrono::microseconds(1000 * k));
     const std::int64_t t0 = dds::monotonic_ns();
     tap.offer(record(k));
-    worst_offer_ns = std::max(worst_offer_ns, dds::monotonic_ns() - t0);
+    offer_ns[k] = dds::monotonic_ns() - t0;
   }
   // The stall lasted 1500 records; the queue held 256: about 1250 dropped.
   ASSERT_TRUE(wait_until([&] { return node.counters().stalls.load() == 1; }, 5s));
   const std::uint64_t dropped = node.telemetry_dropped();
   EXPECT_GT(dropped, 800u);
   EXPECT_LT(dropped, 1500u);
-  // offer() is a try_push and at most one eventfd write: far below a control period, however
-  // long the writer sleeps (generous for sanitizers and a loaded machine).
-  EXPECT_LT(worst_offer_ns, 1'000'000);
+  // offer() is a try_push and at most one eventfd write: far below a control period however long
+  // the writer sleeps (p99), and never anywhere near the stall (the worst: this ordinary thread
+  // can be preempted inside it, more so under sanitizers; waiting would take up to 1.5 s).
+  std::sort(offer_ns.begin(), offer_ns.end());
+  EXPECT_LT(offer_ns[offer_ns.size() * 99 / 100], 1'000'000);
+  EXPECT_LT(offer_ns.back(), 150'000'000);
   std::vector<dds::BenchStatus> st;
   EXPECT_TRUE(wait_until(
       [&] {
