@@ -303,13 +303,13 @@ TEST_F(DdsNodeTest, AStalledWriterNeverHoldsTheProducerAndItsDropsAreCounted) {
   ASSERT_TRUE(wait_until([&] { return status.matched_writers().count > 0; }, 10s));
   TelemetryTap<ControllerRecord> tap = node.tap();
   // 4 s of records at 1 kHz from this "RT" thread; the writer stalls 1.5 s after 1 s.
-  std::int64_t worst_offer_ns = 0;
+  std::vector<std::int64_t> offer_ns(4000);
   const auto start = std::chrono::steady_clock::now();
-  for (std::uint64_t k = 0; k < 4000; ++k) {
+  for (std::uint64_t k = 0; k < offer_ns.size(); ++k) {
     std::this_thread::sleep_until(start + std::chrono::microseconds(1000 * k));
     const std::int64_t t0 = dds::monotonic_ns();
     tap.offer(record(k));
-    worst_offer_ns = std::max(worst_offer_ns, dds::monotonic_ns() - t0);
+    offer_ns[k] = dds::monotonic_ns() - t0;
   }
   // The stall lasted 1500 records; the queue held 256: about 1250 dropped.
   ASSERT_TRUE(wait_until([&] { return node.counters().stalls.load() == 1; }, 5s));
@@ -320,7 +320,7 @@ TEST_F(DdsNodeTest, AStalledWriterNeverHoldsTheProducerAndItsDropsAreCounted) {
   // that waited would take up to the stall's 1.5 s; a tenth of it leaves room for a loaded
   // machine preempting this thread (no timing figure is asserted here: the drops above prove that
   // the offers went on while the writer slept).
-  EXPECT_LT(worst_offer_ns, 150'000'000);
+  EXPECT_LT(*std::max_element(offer_ns.begin(), offer_ns.end()), 150'000'000);
   std::vector<dds::BenchStatus> st;
   EXPECT_TRUE(wait_until(
       [&] {
