@@ -37,13 +37,22 @@ TEST(HilRunUsage, HelpBadArgumentsAndAMissingInterface) {
                 dir / "none.log"),
             2);
   EXPECT_NE(test::read_text(dir / "none.log").find("none.yaml"), std::string::npos);
-  // An interface that does not exist: both programs fail with the socket's message, status 1.
+  // An interface that does not exist: status 1, and the program that failed first says why
+  // with the socket's message (hil-run then stops the other one, which may still be starting its
+  // DDS participant and so never reach the bus).
   EXPECT_EQ(run({HIL_RUN_EXE, test::scenario_file("paper"), "--can", "nosuchcan0", "--out",
                  (dir / "run").string(), "--set", "duration_s=6"},
                 dir / "nosuch.log"),
             1);
   const std::string plant_log = test::read_text(dir / "run" / "plant.log");
-  EXPECT_NE(plant_log.find("hil-plant: error:"), std::string::npos) << plant_log;
+  const std::string controller_log = test::read_text(dir / "run" / "controller.log");
+  const bool plant_said = plant_log.find("hil-plant: error:") != std::string::npos;
+  const bool controller_said = controller_log.find("hil-controller: error:") != std::string::npos;
+  EXPECT_TRUE(plant_said || controller_said) << plant_log << controller_log;
+  EXPECT_NE((plant_said ? plant_log : controller_log).find("nosuchcan0"), std::string::npos)
+      << plant_log << controller_log;
+  EXPECT_NE(test::read_text(dir / "nosuch.log").find("exited with status 1"), std::string::npos)
+      << test::read_text(dir / "nosuch.log");
 }
 
 }  // namespace
