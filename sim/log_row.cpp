@@ -2,14 +2,18 @@
 
 #include <cerrno>
 #include <charconv>
+#include <cstring>
 #include <stdexcept>
 #include <system_error>
+
+#include "sim/format_g9.hpp"
 
 namespace adrc::sim {
 
 namespace {
 
 constexpr std::size_t kFlushBytes = 1 << 20;
+constexpr std::size_t kMaxIntChars = 11;  // "-2147483648"
 
 std::string build_header() {
   std::string h = "t[s]";
@@ -35,23 +39,20 @@ std::string build_header() {
   return h;
 }
 
-void put(std::string& out, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 9);
-  out.push_back(',');
-  out.append(buf, r.ptr);
+char* put(char* out, double v) noexcept {
+  *out++ = ',';
+  return format_g9(out, v);
 }
 
-void put(std::string& out, int v) {
-  char buf[16];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.push_back(',');
-  out.append(buf, r.ptr);
+char* put(char* out, int v) noexcept {
+  *out++ = ',';
+  return std::to_chars(out, out + kMaxIntChars, v).ptr;
 }
 
 template <class V>
-void put_all(std::string& out, const V& v) {
-  for (int i = 0; i < v.size(); ++i) put(out, v(i));
+char* put_all(char* out, const V& v) noexcept {
+  for (int i = 0; i < v.size(); ++i) out = put(out, v(i));
+  return out;
 }
 
 }  // namespace
@@ -61,34 +62,41 @@ const std::string& csv_header() {
   return header;
 }
 
-void append_csv_row(const LogRow& r, std::string& out) {
-  const std::size_t start = out.size();
-  put(out, r.t_s);
-  out.erase(start, 1);  // no comma before the first column
-  put_all(out, r.q_WB);
-  put_all(out, r.q_WD);
-  put_all(out, r.q_DB);
-  put_all(out, r.w_WB_B);
-  put_all(out, r.w_d_D);
-  put_all(out, r.w_e_B);
-  put_all(out, r.gamma_B_Nm);
-  put_all(out, r.gamma_act_B_Nm);
-  put_all(out, r.tau_ext_B_Nm);
-  put_all(out, r.xi_B_Nm);
-  put_all(out, r.xi_hat_B_Nm);
-  for (int raw : r.esc_raw) put(out, raw);
-  put(out, r.status);
-  out.push_back('\n');
+char* format_csv_row(const LogRow& r, char* out) noexcept {
+  out = format_g9(out, r.t_s);  // no comma before the first column
+  out = put_all(out, r.q_WB);
+  out = put_all(out, r.q_WD);
+  out = put_all(out, r.q_DB);
+  out = put_all(out, r.w_WB_B);
+  out = put_all(out, r.w_d_D);
+  out = put_all(out, r.w_e_B);
+  out = put_all(out, r.gamma_B_Nm);
+  out = put_all(out, r.gamma_act_B_Nm);
+  out = put_all(out, r.tau_ext_B_Nm);
+  out = put_all(out, r.xi_B_Nm);
+  out = put_all(out, r.xi_hat_B_Nm);
+  for (int raw : r.esc_raw) out = put(out, raw);
+  out = put(out, r.status);
+  *out++ = '\n';
+  return out;
+}
+
+void append_csv_row(const LogRow& row, std::string& out) {
+  char line[kMaxCsvRowChars];
+  out.append(line, format_csv_row(row, line));
 }
 
 CsvLogWriter::CsvLogWriter(const std::string& path)
-    : path_(path), file_(std::fopen(path.c_str(), "wb")) {
+    : path_(path),
+      file_(std::fopen(path.c_str(), "wb")),
+      buffer_(std::make_unique<char[]>(kFlushBytes + kMaxCsvRowChars)) {
   if (!file_) {
     throw std::runtime_error(
         path + ": cannot create the log file: " + std::generic_category().message(errno));
   }
-  buffer_.reserve(kFlushBytes + 4096);
-  buffer_ = csv_header();
+  const std::string& h = csv_header();
+  std::memcpy(buffer_.get(), h.data(), h.size());
+  size_ = h.size();
 }
 
 CsvLogWriter::~CsvLogWriter() {
@@ -100,16 +108,16 @@ CsvLogWriter::~CsvLogWriter() {
 }
 
 void CsvLogWriter::write(const LogRow& row) {
-  append_csv_row(row, buffer_);
-  if (buffer_.size() >= kFlushBytes) flush();
+  size_ = static_cast<std::size_t>(format_csv_row(row, buffer_.get() + size_) - buffer_.get());
+  if (size_ >= kFlushBytes) flush();
 }
 
 void CsvLogWriter::flush() {
-  if (!file_ || buffer_.empty()) return;
-  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_.get()) != buffer_.size()) {
+  if (!file_ || size_ == 0) return;
+  if (std::fwrite(buffer_.get(), 1, size_, file_.get()) != size_) {
     throw std::runtime_error(path_ + ": write failed");
   }
-  buffer_.clear();
+  size_ = 0;
 }
 
 void CsvLogWriter::close() {

@@ -1,7 +1,8 @@
 // One row of a run log: what the controller and the plant did in one control period, and its CSV
 // form. The CSV has a header row naming every column with its unit ("w_e_B.x[rad/s]"); numbers
-// are written with std::to_chars (9 significant digits, the C format %.9g, no locale), so the
-// same run gives the same bytes. docs/scenarios.md lists the columns.
+// are written with 9 significant digits, the text of the C format %.9g without its locale
+// (sim/format_g9.hpp: the bytes of std::to_chars(..., general, 9)), so the same run gives the same
+// bytes. docs/scenarios.md lists the columns.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,6 +11,8 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+
+#include "sim/format_g9.hpp"
 
 namespace adrc::sim {
 
@@ -30,8 +33,17 @@ struct LogRow {
   int status = 0;                                            // control::StepStatus as a number
 };
 
+inline constexpr int kLogRowDoubles = 1 + 3 * 4 + 8 * 3;  // t, three quaternions, eight vectors
+inline constexpr int kLogRowInts = 4 + 1;                 // esc_raw, status
+// Longest row: every number at its longest, a separator or the newline after each.
+inline constexpr std::size_t kMaxCsvRowChars =
+    kLogRowDoubles * (kMaxG9Chars + 1) + kLogRowInts * (11 + 1);
+
 // The header line (ends with '\n'). Not RT-safe.
 const std::string& csv_header();
+// Writes one row (ends with '\n', no NUL) at `out`, which has kMaxCsvRowChars of room; returns
+// the end. RT-safe: noexcept, no allocation.
+char* format_csv_row(const LogRow& row, char* out) noexcept;
 // Appends one row (ends with '\n'). Allocates only if `out` must grow. Not RT-safe.
 void append_csv_row(const LogRow& row, std::string& out);
 
@@ -56,7 +68,8 @@ class CsvLogWriter {
   void flush();
   std::string path_;
   std::unique_ptr<std::FILE, FileCloser> file_;
-  std::string buffer_;
+  std::unique_ptr<char[]> buffer_;  // kFlushBytes + one row; rows are formatted in place
+  std::size_t size_ = 0;
 };
 
 }  // namespace adrc::sim

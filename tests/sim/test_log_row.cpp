@@ -6,6 +6,7 @@
 #include <clocale>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -84,6 +85,25 @@ TEST(LogRow, NumbersArePrintfG9InEveryLocaleAndReadBack) {
     }
   }
   std::setlocale(LC_ALL, "C");
+}
+
+TEST(LogRow, TheLongestRowFitsItsBoundExactly) {
+  // Every number at its longest: "-2.22507386e-308" and "-2147483648".
+  LogRow r;
+  const double d = -std::numeric_limits<double>::min();
+  r.t_s = d;
+  for (Eigen::Vector4d* q : {&r.q_WB, &r.q_WD, &r.q_DB}) q->setConstant(d);
+  for (Eigen::Vector3d* v : {&r.w_WB_B, &r.w_d_D, &r.w_e_B, &r.gamma_B_Nm, &r.gamma_act_B_Nm,
+                             &r.tau_ext_B_Nm, &r.xi_B_Nm, &r.xi_hat_B_Nm}) {
+    v->setConstant(d);
+  }
+  r.esc_raw.fill(std::numeric_limits<int>::min());
+  r.status = std::numeric_limits<int>::min();
+  std::string line;
+  append_csv_row(r, line);
+  EXPECT_EQ(line.size(), kMaxCsvRowChars);
+  EXPECT_EQ(line.substr(0, 17), "-2.22507386e-308,");
+  EXPECT_EQ(split(line).size(), static_cast<std::size_t>(kLogRowDoubles + kLogRowInts));
 }
 
 TEST(LogRow, WriterWritesTheHeaderAndEveryRow) {
