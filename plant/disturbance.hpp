@@ -13,6 +13,13 @@
 // Piecewise-constant inputs (a step's on/off, a payload being attached, a gust's noise sample)
 // are evaluated at ctx.t_hold_s, the start of the sub-step; the plant splits sub-steps at every
 // next_event_s(), so they are constant inside one.
+//
+// What a model declares lets the plant skip work that would give the same bits (plant.cpp):
+//   uses_attitude() false: ctx.q_WB and ctx.R_WB are not computed for it;
+//   torque_depends_on_time_only() true: torque() runs once per distinct stage time and held
+//     inputs (RK4's two mid-point stages share one; a sub-step's last stage time is mostly the
+//     next one's first) and its result is reused;
+//   has_added_inertia() false: its added inertia is taken as zero without being summed.
 #pragma once
 
 #include <Eigen/Core>
@@ -61,10 +68,10 @@ class MassBudget {
 struct DisturbanceContext {
   double t_s = 0.0;       // stage time [s]
   double t_hold_s = 0.0;  // start of the current sub-step: where held inputs are sampled [s]
-  Quat q_WB = control::quat_identity();
-  Mat3 R_WB = Mat3::Identity();  // rotation_matrix(q_WB), computed once per stage
-  Vec3 w_WB_B = Vec3::Zero();    // [rad/s]
-  double thrust_N = 0.0;         // collective thrust T along +z_B [N]
+  Quat q_WB = control::quat_identity();  // normalised; filled only if a model uses_attitude()
+  Mat3 R_WB = Mat3::Identity();          // rotation_matrix(q_WB), once per stage, with q_WB
+  Vec3 w_WB_B = Vec3::Zero();            // [rad/s]
+  double thrust_N = 0.0;                 // collective thrust T along +z_B [N]
   double gravity_m_s2 = 9.81;
   MassProperties mass;
 };
@@ -97,7 +104,8 @@ class Disturbance {
   // Projects the own states back onto their manifold after an RK4 step (unit vectors...). RT-safe.
   virtual void normalize_state(std::span<double> x) const noexcept { (void)x; }
 
-  // Adds this model's mass at time t_s (payloads, suspended loads). RT-safe.
+  // Adds this model's mass at time t_s (payloads, suspended loads). The mass may change only at
+  // the times next_event_s() reports: the plant recomputes the mass only there. RT-safe.
   virtual void add_mass(double t_s, MassBudget& budget) const noexcept {
     (void)t_s;
     (void)budget;
@@ -112,6 +120,18 @@ class Disturbance {
     (void)t_s;
     return kNever;
   }
+
+  // Whether any call reads ctx.q_WB or ctx.R_WB (when no model does, the plant leaves them
+  // out). Fixed at construction. RT-safe.
+  virtual bool uses_attitude() const noexcept { return true; }
+
+  // Whether torque() depends on nothing but ctx.t_s and the inputs held at ctx.t_hold_s (not on
+  // the own states, attitude, rate, thrust or mass). Fixed at construction. RT-safe.
+  virtual bool torque_depends_on_time_only() const noexcept { return false; }
+
+  // Whether torque() may give a non-zero added inertia (when no model does, the plant factorises
+  // J only when the mass changes). Fixed at construction. RT-safe.
+  virtual bool has_added_inertia() const noexcept { return true; }
 };
 
 }  // namespace adrc::plant

@@ -54,6 +54,9 @@ class Eq12Torque final : public Disturbance {
   void torque(const DisturbanceContext& ctx, std::span<const double> x, Vec3& torque_B_Nm,
               Mat3& added_inertia_B_kgm2) const noexcept override;
   double next_event_s(double t_s) const noexcept override;
+  bool uses_attitude() const noexcept override { return false; }
+  bool torque_depends_on_time_only() const noexcept override { return true; }
+  bool has_added_inertia() const noexcept override { return false; }
 
  private:
   Eq12TorqueConfig config_;
@@ -67,6 +70,11 @@ class StepTorque final : public Disturbance {
   void torque(const DisturbanceContext& ctx, std::span<const double> x, Vec3& torque_B_Nm,
               Mat3& added_inertia_B_kgm2) const noexcept override;
   double next_event_s(double t_s) const noexcept override;
+  bool uses_attitude() const noexcept override { return config_.frame == TorqueFrame::world; }
+  bool torque_depends_on_time_only() const noexcept override {
+    return config_.frame == TorqueFrame::body;
+  }
+  bool has_added_inertia() const noexcept override { return false; }
 
  private:
   StepTorqueConfig config_;
@@ -79,6 +87,8 @@ class CogOffsetTorque final : public Disturbance {
   std::string_view name() const noexcept override { return "cog_offset"; }
   void torque(const DisturbanceContext& ctx, std::span<const double> x, Vec3& torque_B_Nm,
               Mat3& added_inertia_B_kgm2) const noexcept override;
+  bool uses_attitude() const noexcept override { return false; }
+  bool has_added_inertia() const noexcept override { return false; }
 
  private:
   CogOffsetConfig config_;
@@ -94,6 +104,8 @@ class Payload final : public Disturbance {
               Mat3& added_inertia_B_kgm2) const noexcept override;
   void add_mass(double t_s, MassBudget& budget) const noexcept override;
   double next_event_s(double t_s) const noexcept override;
+  bool uses_attitude() const noexcept override { return false; }
+  bool has_added_inertia() const noexcept override { return false; }
   bool attached(double t_s) const noexcept {
     return t_s >= config_.attach_s && t_s < config_.release_s;
   }

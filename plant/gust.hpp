@@ -39,6 +39,8 @@ class GustTorque final : public Disturbance {
                         std::span<const double> x, std::span<double> dx) const noexcept override;
   double next_event_s(double t_s) const noexcept override;
   double time_scale_s() const noexcept override { return 1.0 / w_c_rad_s_; }
+  bool uses_attitude() const noexcept override { return false; }
+  bool has_added_inertia() const noexcept override { return false; }
 
   // The held filter input of axis a (0..2) over sample k [N m]. RT-safe.
   double input_Nm(int axis, std::int64_t k) const noexcept;

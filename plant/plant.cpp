@@ -4,7 +4,9 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <type_traits>
 
@@ -109,6 +111,9 @@ Plant::Plant(const PlantConfig& config) : config_(config), imu_(config.imu) {
                      "at most " + std::to_string(kMaxStates - kBodyStates) + " states in all");
     }
     shortest_s = std::min(shortest_s, m.time_scale_s());
+    uses_attitude_ = uses_attitude_ || m.uses_attitude();
+    added_inertia_ = added_inertia_ || m.has_added_inertia();
+    time_only_[i] = m.torque_depends_on_time_only();
     if (const auto* cable = dynamic_cast<const CableLoad*>(&m)) {
       if (cable_ != nullptr) validate::fail(field, "a second cable_load", "at most one cable_load");
       cable_ = cable;
@@ -127,6 +132,7 @@ Plant::Plant(const PlantConfig& config) : config_(config), imu_(config.imu) {
                    "a finite non-zero quaternion");
   }
   validate::finite("initial.w_WB_B", init.w_WB_B);
+  ctx_.gravity_m_s2 = v.gravity_m_s2;
   x_.segment<4>(kQ) = init.q_WB.normalized();
   x_.segment<3>(kW) = init.w_WB_B;
   for (std::size_t i = 0; i < models_.size(); ++i) models_[i]->initial_state(own(x_, i));
@@ -207,21 +213,50 @@ void Plant::set_esc_command(const std::array<int, 4>& raw) noexcept {
   refresh();
 }
 
-Plant::Stage Plant::evaluate(double t_s, const StateVector& x, StateVector& dx,
-                             TorqueBreakdown* out) const noexcept {
+namespace {
+
+// Bitwise equality (a == b would take -0 for +0, and NaN never for itself).
+bool same_bits(double a, double b) noexcept {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+bool same_bits(const Mat3& a, const Mat3& b) noexcept {
+  bool same = true;
+  for (int i = 0; i < 9; ++i) same = same && same_bits(a.data()[i], b.data()[i]);
+  return same;
+}
+
+}  // namespace
+
+void Plant::model_torque(std::size_t i, const StateVector& x) noexcept {
+  const Disturbance& model = *models_[i];
+  if (time_only_[i]) {
+    // A function of the stage time and the held inputs: the last result holds if the time is
+    // the same and no event of the model lies between the two hold times.
+    TorqueMemo& m = memo_[i];
+    const double a = std::min(m.t_hold_s, ctx_.t_hold_s);
+    const double b = std::max(m.t_hold_s, ctx_.t_hold_s);
+    if (m.valid && same_bits(m.t_s, ctx_.t_s) && (same_bits(a, b) || model.next_event_s(a) > b)) {
+      return;
+    }
+    m = TorqueMemo{true, ctx_.t_s, ctx_.t_hold_s};
+  }
+  model.torque(ctx_, own(x, i), torque_[i], added_[i]);
+}
+
+Vec3 Plant::evaluate(double t_s, const StateVector& x, StateVector& dx,
+                     TorqueBreakdown* out) noexcept {
   const VehicleConfig& v = config_.vehicle;
-  Stage s;
-  DisturbanceContext& ctx = s.ctx;
+  DisturbanceContext& ctx = ctx_;  // gravity and mass: set where they change
   const Quat q = x.segment<4>(kQ);
   const Vec3 w = x.segment<3>(kW);
   ctx.t_s = t_s;
   ctx.t_hold_s = t_hold_s_;
-  ctx.q_WB = q.normalized();
-  ctx.R_WB = control::rotation_matrix(ctx.q_WB);
+  if (uses_attitude_) {
+    ctx.q_WB = q.normalized();
+    ctx.R_WB = control::rotation_matrix(ctx.q_WB);
+  }
   ctx.w_WB_B = w;
-  ctx.gravity_m_s2 = v.gravity_m_s2;
-  ctx.mass = mass_;
-  dx.setZero();
 
   Vec3 actuator = commanded_B_Nm_;
   Vec3 gyroscopic = Vec3::Zero();
@@ -243,27 +278,31 @@ Plant::Stage Plant::evaluate(double t_s, const StateVector& x, StateVector& dx,
     gyroscopic = -w.cross(Vec3(0.0, 0.0, rotor_momentum));  // Gamma_g of eq (4)
     ctx.thrust_N = f.sum();
   } else {
+    dx.segment<4>(kMotor).setZero();
     ctx.thrust_N = config_.actuation.thrust_N.value_or(mass_.total_mass_kg() * v.gravity_m_s2);
   }
 
-  std::array<Vec3, kMaxDisturbances> tau0;
-  std::array<Mat3, kMaxDisturbances> added;
   Vec3 tau_sum = Vec3::Zero();
   Mat3 added_sum = Mat3::Zero();
   for (std::size_t i = 0; i < models_.size(); ++i) {
-    models_[i]->torque(ctx, own(x, i), tau0[i], added[i]);
-    tau_sum += tau0[i];
-    added_sum += added[i];
+    model_torque(i, x);
+    tau_sum += torque_[i];
+    if (added_inertia_) added_sum += added_[i];
   }
 
   // eq (4): J dw/dt = -w x J w + Gamma + Gamma_g + disturbances (those reacting to dw moved left).
+  // Without added inertia, J + 0 is factorised by update_mass(); with it, the factorisation is
+  // kept while J + added inertia keeps its bits.
   const Mat3& J = mass_.J_B_kgm2;
   const Vec3 rhs = -w.cross(J * w) + actuator + gyroscopic + tau_sum;
-  s.dw_WB_B = (J + added_sum).llt().solve(rhs);
+  if (added_inertia_) factorise(J + added_sum);
+  const Vec3 dw = llt_.solve(rhs);
   dx.segment<4>(kQ) = control::quat_derivative(q, w);
-  dx.segment<3>(kW) = s.dw_WB_B;
+  dx.segment<3>(kW) = dw;
   for (std::size_t i = 0; i < models_.size(); ++i) {
-    models_[i]->state_derivative(ctx, s.dw_WB_B, own(x, i), own(dx, i));
+    const std::span<double> dx_own = own(dx, i);
+    for (double& d : dx_own) d = 0.0;  // for a model that leaves some out
+    models_[i]->state_derivative(ctx, dw, own(x, i), dx_own);
   }
 
   if (out != nullptr) {
@@ -273,28 +312,40 @@ Plant::Stage Plant::evaluate(double t_s, const StateVector& x, StateVector& dx,
     out->num_disturbances = models_.size();
     out->external_B_Nm = gyroscopic;
     for (std::size_t i = 0; i < models_.size(); ++i) {
-      out->disturbance_B_Nm[i] = tau0[i] - added[i] * s.dw_WB_B;
+      out->disturbance_B_Nm[i] = torque_[i] - added_[i] * dw;
       out->external_B_Nm += out->disturbance_B_Nm[i];
     }
   }
-  return s;
+  return dw;
 }
 
+// RK4 over the first n_states_ entries (the rest of x_ stays zero), element by element in the
+// order the Eigen expressions x + (h / 2) k and x + (h / 6) (((k1 + 2 k2) + 2 k3) + k4) take.
 void Plant::rk4(double h) noexcept {
-  StateVector k1, k2, k3, k4;
+  const int n = n_states_;
+  StateVector k1, k2, k3, k4, xs, next;
   const double t = t_s_;
+  const double half_h = 0.5 * h;
   evaluate(t, x_, k1, nullptr);
-  evaluate(t + 0.5 * h, x_ + 0.5 * h * k1, k2, nullptr);
-  evaluate(t + 0.5 * h, x_ + 0.5 * h * k2, k3, nullptr);
-  evaluate(t + h, x_ + h * k3, k4, nullptr);
-  StateVector next = x_ + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  for (int i = 0; i < n; ++i) xs(i) = x_(i) + half_h * k1(i);
+  evaluate(t + 0.5 * h, xs, k2, nullptr);
+  for (int i = 0; i < n; ++i) xs(i) = x_(i) + half_h * k2(i);
+  evaluate(t + 0.5 * h, xs, k3, nullptr);
+  for (int i = 0; i < n; ++i) xs(i) = x_(i) + h * k3(i);
+  evaluate(t + h, xs, k4, nullptr);
+  const double sixth_h = h / 6.0;
+  bool finite = true;
+  for (int i = 0; i < n; ++i) {
+    next(i) = x_(i) + sixth_h * (k1(i) + 2.0 * k2(i) + 2.0 * k3(i) + k4(i));
+  }
   next.segment<4>(kQ).normalize();
   for (std::size_t i = 0; i < models_.size(); ++i) models_[i]->normalize_state(own(next, i));
-  if (!next.allFinite()) {
+  for (int i = 0; i < n; ++i) finite = finite && std::isfinite(next(i));
+  if (!finite) {
     ++counters_.non_finite_steps;
     return;  // keep the last finite state
   }
-  x_ = next;
+  for (int i = 0; i < n; ++i) x_(i) = next(i);
 }
 
 void Plant::update_mass(double t_s, bool conserve_momentum) noexcept {
@@ -308,6 +359,15 @@ void Plant::update_mass(double t_s, bool conserve_momentum) noexcept {
     x_.segment<3>(kW) = p.J_B_kgm2.llt().solve(mass_.J_B_kgm2 * Vec3(x_.segment<3>(kW)));
   }
   mass_ = p;
+  ctx_.mass = p;
+  if (!added_inertia_) factorise(p.J_B_kgm2 + Mat3::Zero());  // the bits of J + a sum of zeros
+}
+
+void Plant::factorise(const Mat3& J_total) noexcept {
+  if (llt_valid_ && same_bits(J_total, llt_matrix_)) return;
+  llt_matrix_ = J_total;
+  llt_.compute(J_total);
+  llt_valid_ = true;
 }
 
 double Plant::next_event_s(double t_s) const noexcept {
@@ -328,12 +388,15 @@ void Plant::step(double dt_s) noexcept {
   const double t_end = t_s_ + dt_s;
   for (long n = 0; t_s_ < t_end && n < kMaxSubSteps; ++n) {
     const double h = config_.integrator_step_s;
-    double next = std::min({t_end, t_s_ + h, next_event_s(t_s_)});
+    const double event = next_event_s(t_s_);
+    double next = std::min({t_end, t_s_ + h, event});
     if (t_end - next < 1e-9 * h) next = t_end;  // no sliver sub-step from rounding of t + h
     t_hold_s_ = t_s_;
     rk4(next - t_s_);
     t_s_ = next;
-    update_mass(t_s_, true);
+    // The mass changes only at events (disturbance.hpp): before one, update_mass() would give
+    // the same bits.
+    if (t_s_ >= event) update_mass(t_s_, true);
   }
   t_s_ = t_end;
   refresh();
@@ -342,22 +405,21 @@ void Plant::step(double dt_s) noexcept {
 void Plant::refresh() noexcept {
   StateVector dx;
   t_hold_s_ = t_s_;
-  const Stage s = evaluate(t_s_, x_, dx, &torques_);
+  const Vec3 dw = evaluate(t_s_, x_, dx, &torques_);
   state_.t_s = t_s_;
   state_.q_WB = x_.segment<4>(kQ);
   state_.w_WB_B = x_.segment<3>(kW);
-  state_.dw_WB_B = s.dw_WB_B;
+  state_.dw_WB_B = dw;
   for (std::size_t i = 0; i < 4; ++i) {
     state_.motor_speed_rad_s[i] = x_(kMotor + static_cast<int>(i));
     state_.motor_target_rad_s[i] = motor_target_rad_s_[i];
   }
-  if (cable_ != nullptr)
-    state_.cable_load = cable_->describe(s.ctx, s.dw_WB_B, own(x_, cable_index_));
+  if (cable_ != nullptr) state_.cable_load = cable_->describe(ctx_, dw, own(x_, cable_index_));
   state_.J_B_kgm2 = mass_.J_B_kgm2;
   state_.rigid_mass_kg = mass_.rigid_mass_kg;
   state_.total_mass_kg = mass_.total_mass_kg();
   state_.cog_B_m = mass_.cog_B_m;
-  state_.thrust_N = s.ctx.thrust_N;
+  state_.thrust_N = ctx_.thrust_N;
 }
 
 // eq (7) through eq (6): xi = J dw_e/dt - Gamma, with the derivative of w_r = R(q_DB)^T w_d:

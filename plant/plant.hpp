@@ -11,6 +11,7 @@
 // Inputs are zero-order held: a command applies from the current time until the next command.
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -113,14 +114,19 @@ class Plant {
   std::span<const double> disturbance_state(std::size_t i) const noexcept;  // own states
 
  private:
-  struct Stage {
-    DisturbanceContext ctx;
-    Vec3 dw_WB_B = Vec3::Zero();
+  // When the torque of a model that depends on time only was last computed.
+  struct TorqueMemo {
+    bool valid = false;
+    double t_s = 0.0;
+    double t_hold_s = 0.0;
   };
-  Stage evaluate(double t_s, const StateVector& x, StateVector& dx,
-                 TorqueBreakdown* out) const noexcept;
+  // dx = f(t, x) over the first n_states_ entries; fills ctx_ and returns dw/dt.
+  Vec3 evaluate(double t_s, const StateVector& x, StateVector& dx, TorqueBreakdown* out) noexcept;
+  // Model i's torque() at the current ctx_ into torque_[i], added_[i] (or what is there).
+  void model_torque(std::size_t i, const StateVector& x) noexcept;
   void rk4(double h_s) noexcept;
   void update_mass(double t_s, bool conserve_momentum) noexcept;
+  void factorise(const Mat3& J_total) noexcept;  // llt_ of J_total, unless it has it already
   double next_event_s(double t_s) const noexcept;
   void refresh() noexcept;
   std::span<const double> own(const StateVector& x, std::size_t i) const noexcept;
@@ -134,6 +140,17 @@ class Plant {
   const CableLoad* cable_ = nullptr;
   std::size_t cable_index_ = 0;
   Eigen::Matrix4d allocation_ = Eigen::Matrix4d::Zero();
+  // Work that gives the same bits when repeated, done once (see evaluate()):
+  bool uses_attitude_ = false;                       // some model reads q_WB / R_WB
+  bool added_inertia_ = false;                       // some model has_added_inertia()
+  std::array<bool, kMaxDisturbances> time_only_{};   // torque_depends_on_time_only()
+  std::array<TorqueMemo, kMaxDisturbances> memo_{};  // for them: when torque_, added_ were set
+  std::array<Vec3, kMaxDisturbances> torque_{};      // torque() of each model, last stage
+  std::array<Mat3, kMaxDisturbances> added_{};       // its added inertia
+  Eigen::LLT<Mat3> llt_;                             // of llt_matrix_ (J + added inertia)
+  Mat3 llt_matrix_ = Mat3::Zero();
+  bool llt_valid_ = false;
+  DisturbanceContext ctx_;  // of the last stage evaluated
   StateVector x_ = StateVector::Zero();
   double t_s_ = 0.0;
   double t_hold_s_ = 0.0;

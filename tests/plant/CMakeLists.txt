@@ -8,6 +8,7 @@ add_executable(plant_tests
   test_gust.cpp
   test_imu.cpp
   test_lumped.cpp
+  test_model_declarations.cpp
   test_random.cpp
   test_rigid_body.cpp)
 target_link_libraries(plant_tests PRIVATE plant adrc_alloc_counter GTest::gmock GTest::gtest_main)
