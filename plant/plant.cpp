@@ -244,8 +244,10 @@ void Plant::model_torque(std::size_t i, const StateVector& x) noexcept {
   model.torque(ctx_, own(x, i), torque_[i], added_[i]);
 }
 
-Vec3 Plant::evaluate(double t_s, const StateVector& x, StateVector& dx,
-                     TorqueBreakdown* out) noexcept {
+// flatten (here and on rk4): Eigen's small products and solves and the quaternion helpers inlined;
+// the same operations in the same order, a tenth fewer instructions than with their calls.
+[[gnu::flatten]] Vec3 Plant::evaluate(double t_s, const StateVector& x, StateVector& dx,
+                                      TorqueBreakdown* out) noexcept {
   const VehicleConfig& v = config_.vehicle;
   DisturbanceContext& ctx = ctx_;  // gravity and mass: set where they change
   const Quat q = x.segment<4>(kQ);
@@ -321,7 +323,7 @@ Vec3 Plant::evaluate(double t_s, const StateVector& x, StateVector& dx,
 
 // RK4 over the first n_states_ entries (the rest of x_ stays zero), element by element in the
 // order the Eigen expressions x + (h / 2) k and x + (h / 6) (((k1 + 2 k2) + 2 k3) + k4) take.
-void Plant::rk4(double h) noexcept {
+[[gnu::flatten]] void Plant::rk4(double h) noexcept {
   const int n = n_states_;
   StateVector k1, k2, k3, k4, xs, next;
   const double t = t_s_;
