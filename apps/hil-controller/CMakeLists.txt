@@ -2,5 +2,5 @@
 # the RT loop's heap allocations after its warm-up (reported at exit).
 find_package(CLI11 REQUIRED)
 add_executable(hil-controller main.cpp)
-target_link_libraries(hil-controller PRIVATE hil CLI11::CLI11)
+target_link_libraries(hil-controller PRIVATE hil_process CLI11::CLI11)
 adrc_target_defaults(hil-controller)

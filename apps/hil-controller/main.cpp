@@ -12,12 +12,12 @@
 #include <vector>
 
 #include "can/socketcan.hpp"
-#include "hil/controller_loop.hpp"
-#include "hil/dds_cli.hpp"
-#include "hil/program.hpp"
-#include "hil/record_log.hpp"
-#include "hil/scenario_nodes.hpp"
-#include "hil/summary.hpp"
+#include "hil/loop/controller_loop.hpp"
+#include "hil/process/dds_cli.hpp"
+#include "hil/process/program.hpp"
+#include "hil/log/record_log.hpp"
+#include "hil/process/scenario_nodes.hpp"
+#include "hil/log/summary.hpp"
 #include "rt/clock.hpp"
 #include "sim/scenario.hpp"
 

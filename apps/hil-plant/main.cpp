@@ -3,7 +3,7 @@
 // steps the plant on the wall clock (realtime) or sample by sample against the controller's
 // answers (lockstep); a log thread writes the truth to DIR/plant.csv; at exit it writes
 // DIR/plant-summary.json and prints one line. With DDS (default; --no-dds: none) it publishes
-// PlantTruth and BenchStatus (hil/dds_bridge.hpp). docs/hil.md, docs/dds.md.
+// PlantTruth and BenchStatus (hil/bridge/dds_bridge.hpp). docs/hil.md, docs/dds.md.
 // Exit status: 0 finished or stopped by a signal, 1 a run-time failure (bus, files), 2 bad
 // arguments or scenario, 3 the run failed (no controller, a lockstep sample left unanswered).
 #include <CLI/CLI.hpp>
@@ -16,12 +16,12 @@
 #include <vector>
 
 #include "can/socketcan.hpp"
-#include "hil/dds_cli.hpp"
-#include "hil/plant_loop.hpp"
-#include "hil/program.hpp"
-#include "hil/record_log.hpp"
-#include "hil/scenario_nodes.hpp"
-#include "hil/summary.hpp"
+#include "hil/process/dds_cli.hpp"
+#include "hil/loop/plant_loop.hpp"
+#include "hil/process/program.hpp"
+#include "hil/log/record_log.hpp"
+#include "hil/process/scenario_nodes.hpp"
+#include "hil/log/summary.hpp"
 #include "rt/clock.hpp"
 #include "sim/scenario.hpp"
 

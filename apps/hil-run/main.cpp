@@ -1,12 +1,12 @@
 // hil-run SCENARIO [--can IFACE] [--mode realtime|lockstep] [--out DIR] [...]: the launcher. Starts
 // hil-plant and hil-controller on one bus for a scenario, waits for the end, stops both cleanly and
-// gathers both logs, summaries and the run's metrics in DIR (hil/launcher.hpp, docs/hil.md).
+// gathers both logs, summaries and the run's metrics in DIR (hil/process/launcher.hpp, docs/hil.md).
 // scripts/hil is the same with the build tree found for you.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
 
-#include "hil/launcher.hpp"
+#include "hil/process/launcher.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{

@@ -4,5 +4,5 @@
 # measures RT push -> subscriber.
 find_package(CLI11 REQUIRED)
 add_executable(adrc-bridge-publisher bridge_publisher.cpp)
-target_link_libraries(adrc-bridge-publisher PRIVATE hil CLI11::CLI11)
+target_link_libraries(adrc-bridge-publisher PRIVATE hil_bridge CLI11::CLI11)
 adrc_target_defaults(adrc-bridge-publisher)

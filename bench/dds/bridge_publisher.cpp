@@ -1,5 +1,5 @@
 // adrc-bridge-publisher --rate HZ --duration S [--domain D] [--topic-prefix P]: the controller's
-// DDS path (hil/dds_bridge.hpp) driven by a periodic thread in place of the RT loop: every period
+// DDS path (hil/bridge/dds_bridge.hpp) driven by a periodic thread in place of the RT loop: every period
 // a ControllerRecord is stamped (sent_ns = now, as the loop stamps it right before its push) and
 // offered to the DdsNode's tap. The writer thread publishes it as Telemetry with that stamp as
 // the source time, so a subscriber's latency is RT push -> reception. At the end it prints
@@ -9,7 +9,7 @@
 #include <cstdio>
 
 #include "dds/cli.hpp"
-#include "hil/dds_bridge.hpp"
+#include "hil/bridge/dds_bridge.hpp"
 #include "rt/clock.hpp"
 #include "rt/periodic_timer.hpp"
 

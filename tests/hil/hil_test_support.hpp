@@ -10,9 +10,9 @@
 
 #include "can/bench_frames.hpp"
 #include "can/dronecan/messages.hpp"
-#include "hil/controller_node.hpp"
-#include "hil/frame_io.hpp"
-#include "hil/plant_node.hpp"
+#include "hil/node/controller_node.hpp"
+#include "hil/node/frame_io.hpp"
+#include "hil/node/plant_node.hpp"
 
 namespace adrc::hil::test {
 

@@ -11,10 +11,10 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "hil/csv.hpp"
-#include "hil/loopback.hpp"
-#include "hil/scenario_nodes.hpp"
-#include "hil/wire_bound.hpp"
+#include "hil/log/csv.hpp"
+#include "hil/node/loopback.hpp"
+#include "hil/process/scenario_nodes.hpp"
+#include "hil/node/wire_bound.hpp"
 #include "process_support.hpp"
 #include "sim/log_row.hpp"
 #include "sim/scenario.hpp"

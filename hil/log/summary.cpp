@@ -1,0 +1,270 @@
+#include "hil/log/summary.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+namespace adrc::hil {
+
+namespace {
+
+Json allocations_json(bool counted, std::uint64_t count, std::uint64_t after, std::uint64_t units,
+                      const char* unit) {
+  Json j;
+  j["counted"] = counted;
+  j["count"] = count;
+  j["warmup"] = after;
+  j[std::string("counted_") + unit] = units;
+  return j;
+}
+
+Json bus_json(const Bus& bus, const RxDispatcher& rx, const DronecanSender& tx) {
+  Json j;
+  j["sent"] = bus.tx_counters().sent;
+  j["send_dropped"] = bus.tx_counters().dropped;
+  j["send_errors"] = bus.tx_counters().errors;
+  j["received"] = bus.rx_counters().frames;
+  j["receive_errors"] = bus.rx_counters().errors;
+  j["error_frames"] = bus.rx_counters().error_frames;
+  j["kernel_rx_drops"] = bus.kernel_drops();
+  j["bench_frames"] = rx.counters().bench;
+  j["dronecan_transfers"] = rx.counters().dronecan;
+  j["rejected_frames"] = rx.counters().rejected;
+  j["dronecan_decode_errors"] = rx.counters().decode_errors;
+  j["bench_rejected"] = rx.bench_counters().rejected();
+  j["dronecan_rejected"] = rx.dronecan_counters().rejected_frames();
+  j["dronecan_incomplete"] = rx.dronecan_counters().incomplete;
+  j["dronecan_sent_transfers"] = tx.counters().transfers;
+  j["dronecan_encode_errors"] = tx.counters().encode_errors;
+  return j;
+}
+
+std::string ms(std::int64_t ns) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f ms", static_cast<double>(ns) * 1e-6);
+  return buf;
+}
+
+}  // namespace
+
+RunInfo run_info(std::string program, std::string scenario, std::string source, std::string mode,
+                 std::string iface, bool fd, std::string actuation, double rate_hz) {
+  RunInfo r;
+  r.program = std::move(program);
+  r.scenario = std::move(scenario);
+  r.source = std::move(source);
+  r.mode = std::move(mode);
+  r.iface = std::move(iface);
+  r.fd = fd;
+  r.actuation = std::move(actuation);
+  r.rate_hz = rate_hz;
+  return r;
+}
+
+Json latency_json(const rt::LatencySummary& s) {
+  Json j;
+  j["count"] = s.count;
+  j["min_ns"] = s.min_ns;
+  j["mean_ns"] = s.mean_ns;
+  j["p50_ns"] = s.p50_ns;
+  j["p99_ns"] = s.p99_ns;
+  j["p999_ns"] = s.p999_ns;
+  j["max_ns"] = s.max_ns;
+  return j;
+}
+
+Json rt_json(const rt::RtSetupReport& report) {
+  Json j;
+  j["report"] = report.to_string();
+  j["degraded"] = report.degraded();
+  j["sched_fifo"] = report[rt::RtFeature::kSchedFifo].outcome == rt::RtOutcome::kGranted;
+  j["priority"] = report.priority;
+  return j;
+}
+
+Json run_info_json(const RunInfo& info) {
+  Json j;
+  j["program"] = info.program;
+  j["scenario"] = info.scenario;
+  j["source"] = info.source;
+  j["mode"] = info.mode;
+  j["iface"] = info.iface;
+  j["fd"] = info.fd;
+  j["actuation"] = info.actuation;
+  j["rate_hz"] = info.rate_hz;
+  j["ended_by"] = info.ended_by;
+  j["wall_time_s"] = info.wall_time_s;
+  return j;
+}
+
+Json controller_summary(const RunInfo& info, const rt::RtSetupReport& report,
+                        const ControllerNode& node, const ControllerLoopResult& loop,
+                        const Bus& bus, std::uint64_t records_dropped) {
+  Json j = run_info_json(info);
+  j["rt"] = rt_json(report);
+  j["allocations"] =
+      allocations_json(loop.allocations_counted, loop.allocations,
+                       loop.samples - loop.counted_samples, loop.counted_samples, "samples");
+  Json t;
+  t["wake_latency"] = latency_json(loop.wake.latency.summary());
+  t["response"] = latency_json(loop.response.summary());
+  t["timeouts"] = loop.wake.timeouts;
+  t["missed_samples"] = loop.wake.skipped_periods;
+  t["overruns"] = loop.overruns;
+  t["wakeups"] = loop.wakeups;
+  j["timing"] = t;
+  const ControllerNodeCounters& c = node.counters();
+  Json n;
+  n["samples"] = c.samples;
+  n["steps"] = c.steps;
+  n["held_commands"] = c.held;
+  n["zero_commands"] = c.zero_commands;
+  n["duplicates_answered"] = c.duplicates_answered;
+  n["unexpected_format"] = c.unexpected_format;
+  n["esc_status_received"] = c.esc_status;
+  n["node_status_received"] = c.node_status;
+  n["arming_status_sent"] = c.arming_status_sent;
+  n["node_status_sent"] = c.node_status_sent;
+  n["records"] = c.records;
+  n["records_dropped"] = records_dropped;
+  j["node"] = n;
+  const ImuCheckCounters& k = node.checker().counters();
+  Json imu;
+  imu["samples"] = k.samples;
+  imu["ok"] = k.ok;
+  imu["not_valid"] = k.not_valid;
+  imu["non_finite"] = k.non_finite;
+  imu["not_unit"] = k.not_unit;
+  imu["duplicates"] = k.duplicates;
+  imu["discontinuities"] = k.discontinuities;
+  imu["lost"] = k.lost;
+  imu["unpaired_halves"] = node.pairer().counters().unpaired;
+  j["imu"] = imu;
+  const Failsafe& f = node.failsafe();
+  Json fs;
+  fs["state"] = to_string(f.state());
+  fs["reason"] = to_string(f.reason());
+  fs["failsafes"] = f.counters().failsafes;
+  fs["timeouts"] = f.counters().timeouts;
+  fs["invalid_runs"] = f.counters().invalid_runs;
+  fs["arms"] = f.counters().arms;
+  fs["rearms"] = f.counters().rearms;
+  fs["valid_samples"] = f.counters().valid_samples;
+  fs["invalid_samples"] = f.counters().invalid_samples;
+  Json events = Json::array();
+  for (std::size_t i = 0; i < f.event_count(); ++i) {
+    const FailsafeEvent& e = f.event(i);
+    events.push_back(Json{{"time_ns", e.time_ns},
+                          {"from", to_string(e.from)},
+                          {"to", to_string(e.to)},
+                          {"reason", to_string(e.reason)}});
+  }
+  fs["events"] = events;
+  j["failsafe"] = fs;
+  j["bus"] = bus_json(bus, node.dispatcher(), node.sender());
+  return j;
+}
+
+Json plant_summary(const RunInfo& info, const rt::RtSetupReport& report, const PlantNode& node,
+                   const PlantLoopResult& loop, const Bus& bus, std::uint64_t records_dropped) {
+  Json j = run_info_json(info);
+  j["status"] = to_string(loop.status);
+  if (loop.status == PlantLoopStatus::lockstep_timeout) j["failed_step"] = loop.failed_step;
+  j["rt"] = rt_json(report);
+  j["allocations"] = allocations_json(loop.allocations_counted, loop.allocations,
+                                      loop.steps - loop.counted_steps, loop.counted_steps, "steps");
+  Json t;
+  t["wake_latency"] = latency_json(loop.wake.latency.summary());
+  t["overruns"] = loop.wake.overruns;
+  t["skipped_periods"] = loop.wake.skipped_periods;
+  j["timing"] = t;
+  const PlantNodeCounters& c = node.counters();
+  Json n;
+  n["steps"] = c.steps;
+  n["plant_time_s"] = static_cast<double>(node.plant_time_ns()) * 1e-9;
+  n["imu_samples"] = c.imu_samples;
+  n["imu_encode_errors"] = c.imu_encode_errors;
+  n["torque_commands"] = c.torque_commands;
+  n["raw_commands"] = c.raw_commands;
+  n["arming_status"] = c.arming_status;
+  n["controller_frames"] = c.controller_frames;
+  n["torque_timeouts"] = c.torque_timeouts;
+  n["esc_status_sent"] = c.esc_status_sent;
+  n["node_status_sent"] = c.node_status_sent;
+  n["records"] = loop.records;
+  n["records_dropped"] = records_dropped;
+  j["node"] = n;
+  Json esc = Json::array();
+  for (std::size_t i = 0; i < node.escs().config().count; ++i) {
+    const EscState& e = node.escs().esc(i);
+    esc.push_back(Json{{"index", i},
+                       {"armed", e.armed},
+                       {"commands", e.commands},
+                       {"ignored_disarmed", e.ignored_disarmed},
+                       {"timeouts", e.timeouts},
+                       {"arms", e.arms},
+                       {"disarms", e.disarms}});
+  }
+  j["escs"] = esc;
+  Json ls;
+  ls["matched"] = loop.lockstep.matched;
+  ls["stale"] = loop.lockstep.stale;
+  ls["unsolicited"] = loop.lockstep.unsolicited;
+  ls["resends"] = loop.lockstep_resends;
+  j["lockstep"] = ls;
+  const plant::PlantCounters& pc = node.plant().counters();
+  j["plant"] = Json{{"rejected_torque_commands", pc.rejected_torque_commands},
+                    {"clamped_torque_commands", pc.clamped_torque_commands},
+                    {"clamped_esc_values", pc.clamped_esc_values},
+                    {"non_finite_steps", pc.non_finite_steps}};
+  j["bus"] = bus_json(bus, node.dispatcher(), node.sender());
+  return j;
+}
+
+std::string controller_line(const RunInfo& info, const ControllerNode& node,
+                            const ControllerLoopResult& loop) {
+  const rt::LatencySummary w = loop.wake.latency.summary();
+  const rt::LatencySummary r = loop.response.summary();
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "%s: %s after %.1f s: %llu samples, %llu law steps, failsafes %llu (re-arms %llu), "
+                "lost samples %llu, RT allocations after warm-up %s%llu, wake-up p50 %s max %s, "
+                "response p50 %s max %s",
+                info.program.c_str(), info.ended_by.c_str(), info.wall_time_s,
+                static_cast<unsigned long long>(node.counters().samples),
+                static_cast<unsigned long long>(node.counters().steps),
+                static_cast<unsigned long long>(node.failsafe().counters().failsafes),
+                static_cast<unsigned long long>(node.failsafe().counters().rearms),
+                static_cast<unsigned long long>(node.checker().counters().lost),
+                loop.allocations_counted ? "" : "(not counted) ",
+                static_cast<unsigned long long>(loop.allocations), ms(w.p50_ns).c_str(),
+                ms(w.max_ns).c_str(), ms(r.p50_ns).c_str(), ms(r.max_ns).c_str());
+  return buf;
+}
+
+std::string plant_line(const RunInfo& info, const PlantNode& node, const PlantLoopResult& loop) {
+  const rt::LatencySummary w = loop.wake.latency.summary();
+  char buf[512];
+  std::snprintf(
+      buf, sizeof buf,
+      "%s: %s after %.1f s: %llu steps (%.3f s plant time), %llu commands, overruns %llu, "
+      "RT allocations after warm-up %s%llu, wake-up p50 %s max %s",
+      info.program.c_str(), info.ended_by.c_str(), info.wall_time_s,
+      static_cast<unsigned long long>(loop.steps), static_cast<double>(node.plant_time_ns()) * 1e-9,
+      static_cast<unsigned long long>(node.counters().torque_commands +
+                                      node.counters().raw_commands),
+      static_cast<unsigned long long>(loop.wake.overruns),
+      loop.allocations_counted ? "" : "(not counted) ",
+      static_cast<unsigned long long>(loop.allocations), ms(w.p50_ns).c_str(),
+      ms(w.max_ns).c_str());
+  return buf;
+}
+
+void write_json(const std::string& path, const Json& json) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << json.dump(2) << "\n";
+  out.close();
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+}  // namespace adrc::hil

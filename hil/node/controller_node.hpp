@@ -1,0 +1,161 @@
+// The controller node's logic, with no I/O: frames in (with their receive times), frames out
+// (a TxBatch the caller sends) and one telemetry record per sample. The RT loop
+// (hil/loop/controller_loop.hpp) wires it to a socket; tests and the in-process loopback
+// (hil/node/loopback.hpp) drive it directly.
+//
+// Per IMU sample (ImuRate + ImuAttitude paired by counter, or one ImuFd):
+//   check (ImuSampleChecker: validity, finite, unit quaternion, counter) -> failsafe decision
+//   armed: reference + ESO + law + mixer (control::AttitudeController at the sample's step index,
+//          counted from the sample it armed on), scaled by the re-arm ramp; the command goes out
+//          in the same call: TorqueCommand(Fd) answering the sample's counter (torque actuation) or
+//          RawCommand (esc actuation).
+//   not armed: a zero command (armed bit clear, RawCommand of zeros).
+//   invalid while armed: the last command again (held), until the failsafe trips.
+//   duplicate (the same counter again, a lockstep re-send): the last command frames re-sent,
+//          unchanged, so that every sample is answered exactly once by the law.
+// ArmingStatus (255 armed / 0 not) goes out at `arming_status_rate_hz` and at once, before the
+// command, when the armed state changes; NodeStatus at `node_status_rate_hz` (health and mode
+// from the failsafe, hil/node/failsafe.hpp; vendor code = arm state | reason << 8). While not armed and
+// the IMU is silent, a zero command goes out with each ArmingStatus (not in lockstep).
+//
+// Construction validates (throws std::invalid_argument). Every other call is noexcept, allocation
+// free and RT-safe.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "can/bench_frames.hpp"
+#include "control/attitude_controller.hpp"
+#include "hil/node/failsafe.hpp"
+#include "hil/node/frame_io.hpp"
+#include "hil/node/imu_check.hpp"
+#include "hil/node/records.hpp"
+#include "hil/node/reference_input.hpp"
+
+namespace adrc::hil {
+
+struct ControllerNodeConfig {
+  control::AttitudeControllerParams controller;  // period_s is the IMU period
+  std::uint8_t node_id = can::bench::kControllerNodeId;
+  bool fd = false;  // expect ImuFd and send TorqueCommandFd (else the classic frames)
+  // Lockstep: no command the plant did not ask for (no zeros while silent: in esc lockstep the
+  // plant takes the first RawCommand after sample k as the answer to k).
+  bool lockstep = false;
+  std::size_t esc_count = 4;  // RawCommand length, 1..4
+  FailsafeConfig failsafe;
+  double arming_status_rate_hz = 10.0;   // (0, 1000]
+  double node_status_rate_hz = 1.0;      // [1, 1000] (DroneCAN: at least 1 Hz)
+  std::uint32_t max_counter_gap = 1000;  // CAN FD: larger counter jumps are discontinuities
+
+  // Validates this and the controller's parameters; throws std::invalid_argument.
+  void validate() const;
+};
+
+// What a frame was to the controller.
+enum class FrameOutcome : std::uint8_t {
+  none,       // not an IMU sample (ESC Status, NodeStatus, half a sample, rejected)
+  sample,     // a complete sample: a record was filled, commands are in the batch
+  duplicate,  // a repeated sample: the last answer is in the batch, a record was filled
+};
+
+struct ControllerNodeCounters {
+  std::uint64_t samples = 0;  // complete samples
+  std::uint64_t steps = 0;    // samples that ran the law
+  std::uint64_t held = 0;     // invalid samples answered with the held command
+  std::uint64_t zero_commands = 0;
+  std::uint64_t duplicates_answered = 0;
+  std::uint64_t unexpected_format = 0;  // classic IMU frames on an FD node or the reverse
+  std::uint64_t esc_status = 0;         // uavcan.equipment.esc.Status received
+  std::uint64_t node_status = 0;        // NodeStatus received (other nodes)
+  std::uint64_t arming_status_sent = 0;
+  std::uint64_t node_status_sent = 0;
+  std::uint64_t records = 0;
+  std::uint64_t references_accepted = 0;  // new values from the reference mailbox
+  std::uint64_t references_rejected = 0;  // ... that the reference generator refused
+};
+
+class ControllerNode {
+ public:
+  // start_ns: the node's start on the caller's monotonic clock (uptime, first housekeeping).
+  ControllerNode(const ControllerNodeConfig& config, std::int64_t start_ns);
+
+  // The reference input read before every law step (hil/node/reference_input.hpp); the mailbox must
+  // outlive the node. Without one the scenario's reference runs unchanged. Not RT-safe (set it
+  // before the loop starts).
+  void set_reference_input(ReferenceMailbox* mailbox) noexcept { reference_input_ = mailbox; }
+
+  // One received frame. Appends what must be sent now to `tx`; for a sample or duplicate fills
+  // `rec` (the caller sets rec.sent_ns and the timing once it has sent). RT-safe.
+  FrameOutcome on_frame(const can::Frame& frame, const RxTime& time, TxBatch& tx,
+                        ControllerRecord& rec) noexcept;
+
+  // No sample at now_ns: checks the silence. On entering failsafe appends the zero command and
+  // ArmingStatus 0 and fills `rec` (event timeout); returns true then. RT-safe.
+  bool on_idle(std::int64_t now_ns, TxBatch& tx, ControllerRecord& rec) noexcept;
+
+  // Periodic frames due at now_ns (ArmingStatus, NodeStatus, zero commands while silent). RT-safe.
+  void housekeeping(std::int64_t now_ns, TxBatch& tx) noexcept;
+  // When housekeeping next has something to send [ns]. RT-safe.
+  std::int64_t next_housekeeping_ns() const noexcept;
+
+  // Shutting down: zero command, ArmingStatus 0, NodeStatus OFFLINE; fills `rec` (event stop).
+  // RT-safe.
+  void stop(std::int64_t now_ns, TxBatch& tx, ControllerRecord& rec) noexcept;
+
+  const Failsafe& failsafe() const noexcept { return failsafe_; }
+  const ImuSampleChecker& checker() const noexcept { return checker_; }
+  const can::bench::ImuPairer& pairer() const noexcept { return pairer_; }
+  const RxDispatcher& dispatcher() const noexcept { return rx_; }
+  const DronecanSender& sender() const noexcept { return dronecan_; }
+  const control::AttitudeController& controller() const noexcept { return controller_; }
+  const ControllerNodeCounters& counters() const noexcept { return counters_; }
+  const ControllerNodeConfig& config() const noexcept { return config_; }
+
+ private:
+  FrameOutcome on_sample(const can::bench::ImuSample& s, const RxTime& time, TxBatch& tx,
+                         ControllerRecord& rec) noexcept;
+  void append_command(std::uint32_t counter, std::int64_t now_ns, TxBatch& tx) noexcept;
+  void append_zero_command(std::uint32_t counter, std::int64_t now_ns, TxBatch& tx) noexcept;
+  // The command frame(s) of torque_sent_ / esc_sent_, kept as the last answer.
+  void append_actuation(std::uint32_t counter, std::int64_t now_ns, bool armed,
+                        TxBatch& tx) noexcept;
+  void append_arming(std::int64_t now_ns, TxBatch& tx) noexcept;
+  void append_node_status(std::int64_t now_ns, std::uint8_t mode, TxBatch& tx) noexcept;
+  void fill_record(ControllerEvent event, ControllerRecord& rec) noexcept;
+  void read_reference_input() noexcept;
+
+  ControllerNodeConfig config_;
+  control::AttitudeController controller_;
+  Failsafe failsafe_;
+  ImuSampleChecker checker_;
+  can::bench::ImuPairer pairer_;
+  RxDispatcher rx_;
+  DronecanSender dronecan_;
+  ReferenceMailbox* reference_input_ = nullptr;
+  bool reference_override_ = false;  // a reference came through the input (kept over re-arms)
+  control::ReferenceProfile reference_;
+  std::int64_t start_ns_;
+  std::int64_t arming_period_ns_;
+  std::int64_t node_status_period_ns_;
+  std::int64_t next_arming_ns_;
+  std::int64_t next_node_status_ns_;
+  bool armed_sent_ = false;      // the armed state the bus was last told
+  std::uint64_t arm_index_ = 0;  // sample index the controller (re-)armed on
+  // The last answer, for duplicates and held commands.
+  TxBatch last_command_;
+  control::ControllerOutput out_;  // the last law output (zero before the first)
+  double scale_ = 0.0;             // ramp factor of the last armed sample
+  Vec3d torque_sent_{};
+  Motor4i esc_sent_{};
+  // The sample of the current record.
+  can::bench::ImuSample sample_;
+  CheckedSample checked_;
+  RxTime time_;
+  std::int64_t last_rx_ns_ = 0;
+  std::int64_t wake_latency_max_ns_ = 0;
+  std::uint64_t seq_ = 0;
+  ControllerNodeCounters counters_;
+};
+
+}  // namespace adrc::hil

@@ -1,0 +1,48 @@
+// The launcher (hil-run, scripts/hil): one scenario on one bus with both processes. It starts
+// hil-plant, then hil-controller (the plant waits for the controller before its t = 0, so the
+// order does not matter for the run), waits for the plant to finish (its duration on the wall
+// clock in realtime, all samples in lockstep), stops the controller with SIGTERM, checks both
+// exit codes, and gathers in the run folder:
+//   scenario.yaml                the scenario after the overrides
+//   plant.csv, plant-summary.json, plant.log              from hil-plant
+//   controller.csv, controller-summary.json, controller.log  from hil-controller
+//   log.csv, metrics.json        the two logs joined (hil/log/run_join.hpp) in hil-sim's format, and
+//                                the metrics computed from it by sim's code
+// SIGINT / SIGTERM to the launcher stop both processes the same way. Not RT-safe.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace adrc::hil {
+
+struct LaunchConfig {
+  std::string scenario;                // file
+  std::vector<std::string> overrides;  // --set PATH=VALUE
+  std::string iface = "vcan0";
+  std::string mode = "realtime";  // realtime | lockstep
+  std::string out_dir;
+  std::string actuation;  // "" (the scenario's), "esc", "torque"
+  bool fd = false;
+  std::string plant_exe;
+  std::string controller_exe;
+  std::vector<std::string> plant_args;       // passed on as they are
+  std::vector<std::string> controller_args;  // idem
+  // DDS, passed to both programs (docs/dds.md): --no-dds when off, the rest when set.
+  bool dds = true;
+  std::optional<int> dds_domain;
+  std::optional<std::string> dds_topic_prefix;
+  std::optional<int> vehicle_id;
+  std::optional<std::uint32_t> telemetry_decimation;
+  double timeout_s = 0.0;  // for the plant to finish; 0: automatic from the duration and mode
+  bool quiet = false;
+};
+
+// Exit status: 0 run done and both processes ended well; 1 a process failed (the message and its
+// log's last lines are printed); 2 a bad scenario or option; 130 interrupted by a signal.
+int launch(const LaunchConfig& config, std::FILE* out, std::FILE* err);
+
+}  // namespace adrc::hil

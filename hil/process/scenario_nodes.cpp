@@ -1,0 +1,69 @@
+#include "hil/process/scenario_nodes.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "hil/node/checks.hpp"
+
+namespace adrc::hil {
+
+void check_bench_rates(const sim::ScenarioConfig& s) {
+  if (s.rates.imu_rate_hz != s.rates.control_rate_hz) {
+    throw std::invalid_argument(
+        s.source + ": rates.imu_rate_hz = " + std::to_string(s.rates.imu_rate_hz) +
+        " differs from rates.control_rate_hz = " + std::to_string(s.rates.control_rate_hz) +
+        "; on the bench the controller runs once per IMU sample: set both to the same rate");
+  }
+}
+
+const char* actuation_name(control::ActuationKind kind) noexcept {
+  return kind == control::ActuationKind::esc ? "esc" : "torque";
+}
+
+ControllerNodeConfig controller_node_config(const sim::ScenarioConfig& s,
+                                            const ControllerOptions& o) {
+  check_bench_rates(s);
+  ControllerNodeConfig c;
+  c.controller = s.controller;
+  c.node_id = o.node_id;
+  c.fd = o.fd;
+  c.lockstep = o.lockstep;
+  require_range("hil-controller", "--imu-timeout-periods", o.imu_timeout_periods, 1, 100'000);
+  require_range("hil-controller", "--lockstep-imu-timeout", o.lockstep_imu_timeout_s, 0.001, 60.0,
+                "s");
+  const double period_s = s.control_period_s();
+  c.failsafe.imu_timeout_ns =
+      o.lockstep ? static_cast<std::int64_t>(std::llround(o.lockstep_imu_timeout_s * 1e9))
+                 : static_cast<std::int64_t>(std::llround(o.imu_timeout_periods * period_s * 1e9));
+  c.failsafe.max_invalid_in_row = o.max_invalid_in_row;
+  c.failsafe.rearm_valid_samples = o.rearm_valid_samples;
+  c.failsafe.rearm_ramp_samples = o.rearm_ramp_samples;
+  c.validate();
+  return c;
+}
+
+PlantNodeConfig plant_node_config(const sim::ScenarioConfig& s, const PlantOptions& o) {
+  check_bench_rates(s);
+  PlantNodeConfig c;
+  c.plant = s.plant;
+  c.controller = s.controller;
+  c.imu_rate_hz = s.rates.imu_rate_hz;
+  double rate = s.rates.imu_rate_hz;
+  if (!o.lockstep && o.plant_rate_hz > 0.0) {
+    require_range("hil-plant", "--plant-rate", o.plant_rate_hz, s.rates.imu_rate_hz, 1e5, "Hz");
+    rate = o.plant_rate_hz;
+  }
+  c.step_period_s = 1.0 / rate;
+  c.node_id = o.node_id;
+  c.controller_node_id = o.controller_node_id;
+  c.esc_node_id_base = o.esc_node_id_base;
+  c.fd = o.fd;
+  require_range("hil-plant", "--command-timeout", o.command_timeout_s, 0.001, 10.0, "s");
+  c.esc.command_timeout_ns = static_cast<std::int64_t>(std::llround(o.command_timeout_s * 1e9));
+  c.torque_command_timeout_ns = c.esc.command_timeout_ns;
+  c.validate();
+  return c;
+}
+
+}  // namespace adrc::hil
