@@ -23,7 +23,7 @@ add_library(dds STATIC
   truth_join.cpp
 )
 target_include_directories(dds PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(dds PUBLIC CycloneDDS::ddsc PRIVATE adrc_dds_idl)
+target_link_libraries(dds PUBLIC CycloneDDS::ddsc rt PRIVATE adrc_dds_idl)
 adrc_target_defaults(dds)
 
 # Absolute path of the loopback-only configuration, for tests and scripts.

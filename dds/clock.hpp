@@ -1,19 +1,12 @@
-// Clocks of the DDS side. RT-safe (clock_gettime).
+// The DDS side's wall clock. Every stamp_ns of a sample is CLOCK_MONOTONIC: rt::monotonic_now_ns()
+// (rt/clock.hpp), the project's one monotonic clock. RT-safe.
 #pragma once
 
 #include <dds/dds.h>
-#include <time.h>
 
 #include <cstdint>
 
 namespace adrc::dds {
-
-// CLOCK_MONOTONIC [ns]: the stamp_ns of every sample.
-inline std::int64_t monotonic_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 // Wall clock in DDS's unit [ns since the epoch], the clock of DDS source timestamps.
 inline std::int64_t wall_ns() noexcept {

@@ -23,6 +23,7 @@
 #include "dds/reference_validation.hpp"
 #include "dds/stop_signal.hpp"
 #include "dds/topics.hpp"
+#include "rt/clock.hpp"
 
 namespace {
 
@@ -78,7 +79,7 @@ int publish(const Options& o, adrc_msg_AttitudeReference reference) {
                 << ": is hil-controller running?\n";
       return 1;
     }
-    reference.stamp_ns = dds::monotonic_ns();
+    reference.stamp_ns = rt::monotonic_now_ns();
     const dds::Status w = writer.write(reference);
     if (!w.ok()) {
       std::cerr << "hil-reference: dds_write failed: " << w.text() << "\n";
@@ -105,7 +106,7 @@ int publish(const Options& o, adrc_msg_AttitudeReference reference) {
       !dds::stop_requested() && (o.count == 0 || n < o.count) &&
       (o.duration_s <= 0.0 || std::chrono::steady_clock::now() - start < seconds(o.duration_s))) {
     reference.seq = static_cast<std::uint32_t>(n);
-    reference.stamp_ns = dds::monotonic_ns();
+    reference.stamp_ns = rt::monotonic_now_ns();
     if (const dds::Status w = writer.write(reference); !w.ok()) {
       std::cerr << "hil-reference: dds_write failed: " << w.text() << "\n";
       return 1;

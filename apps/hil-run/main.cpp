@@ -1,12 +1,13 @@
 // hil-run SCENARIO [--can IFACE] [--mode realtime|lockstep] [--out DIR] [...]: the launcher. Starts
 // hil-plant and hil-controller on one bus for a scenario, waits for the end, stops both cleanly and
-// gathers both logs, summaries and the run's metrics in DIR (hil/process/launcher.hpp, docs/hil.md).
-// scripts/hil is the same with the build tree found for you.
+// gathers both logs, summaries and the run's metrics in DIR (hil/process/launcher.hpp,
+// docs/hil.md). scripts/hil is the same with the build tree found for you.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
 
 #include "hil/process/launcher.hpp"
+#include "hil/process/options.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -24,12 +25,9 @@ int main(int argc, char** argv) {
   app.add_option("SCENARIO", c.scenario, "scenario file (YAML), e.g. scenarios/paper.yaml")
       ->required();
   app.add_option("--can", c.iface, "CAN interface")->capture_default_str();
-  app.add_option("--mode", c.mode, "realtime (wall clock) or lockstep (sample by sample)")
-      ->check(CLI::IsMember({"realtime", "lockstep"}))
-      ->capture_default_str();
+  adrc::hil::add_mode_option(app, c.mode, "realtime (wall clock) or lockstep (sample by sample)");
   app.add_option("--out,-o", c.out_dir, "run folder (created)")->capture_default_str();
-  app.add_option("--actuation", c.actuation, "override the scenario's actuation")
-      ->check(CLI::IsMember({"esc", "torque"}));
+  adrc::hil::add_actuation_option(app, c.actuation);
   app.add_flag("--fd", c.fd, "CAN FD bench frames (the interface must be FD capable)");
   app.add_option("--set", c.overrides, "override a scenario value, PATH=VALUE (repeatable)");
   app.add_option("--plant-arg", c.plant_args, "an extra argument for hil-plant (repeatable)")
@@ -54,6 +52,7 @@ int main(int argc, char** argv) {
                  "both programs publish every N-th cycle over DDS")
       ->check(CLI::Range(1, 1000000));
   app.add_flag("--quiet,-q", c.quiet, "print only errors");
-  CLI11_PARSE(app, argc, argv);
-  return adrc::hil::launch(c, stdout, stderr);
+  return adrc::hil::program_main(
+      app, argc, argv, "hil-run", [] {},
+      [&c] { return static_cast<adrc::hil::ExitStatus>(adrc::hil::launch(c, stdout, stderr)); });
 }

@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "dds/stop_signal.hpp"
 #include "format.hpp"
+#include "rt/clock.hpp"
 #include "subscription.hpp"
 
 namespace adrc::tools {
@@ -26,7 +27,7 @@ struct EchoSink : SinkBase {
   Latest<dds::PlantTruth> truth;
   Latest<dds::BenchStatus> status;
   Latest<dds::AttitudeReference> reference;
-  std::int64_t start_ns = dds::monotonic_ns();
+  std::int64_t start_ns = rt::monotonic_now_ns();
   std::int64_t last_rx_ns = 0;
   std::uint64_t received = 0;
 
@@ -49,7 +50,7 @@ struct EchoSink : SinkBase {
     std::fflush(stdout);
   }
 
-  double elapsed_s() const { return static_cast<double>(dds::monotonic_ns() - start_ns) * 1e-9; }
+  double elapsed_s() const { return static_cast<double>(rt::monotonic_now_ns() - start_ns) * 1e-9; }
 
   // Prints the topic's latest sample when it has news and its rate limit allows.
   template <class T>
@@ -79,7 +80,7 @@ int run_echo(const EchoOptions& o) {
   bool silent_warned = false;
   while (!dds::stop_requested()) {
     sub.poll(kPollTimeout, sink);
-    const std::int64_t now = dds::monotonic_ns();
+    const std::int64_t now = rt::monotonic_now_ns();
     sink.print(sink.telemetry, now, min_interval_ns);
     sink.print(sink.truth, now, min_interval_ns);
     sink.print(sink.status, now, min_interval_ns);

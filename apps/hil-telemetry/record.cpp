@@ -15,6 +15,7 @@
 #include "dds/stop_signal.hpp"
 #include "dds/stream_stats.hpp"
 #include "dds/truth_join.hpp"
+#include "rt/clock.hpp"
 #include "subscription.hpp"
 
 namespace adrc::tools {
@@ -109,7 +110,7 @@ int run_record(const RecordOptions& o) {
   std::fprintf(stderr, "hil-telemetry record: %s -> %s (%s)\n", sub.topic_list().c_str(),
                o.file.c_str(), dds::describe_bus(config).c_str());
 
-  const std::int64_t start_ns = dds::monotonic_ns();
+  const std::int64_t start_ns = rt::monotonic_now_ns();
   const auto timeout_ns = static_cast<std::int64_t>(o.common.timeout_s * 1e9);
   const auto duration_ns = static_cast<std::int64_t>(o.common.duration_s * 1e9);
   const auto idle_ns = static_cast<std::int64_t>(o.idle_stop_s * 1e9);
@@ -122,7 +123,7 @@ int run_record(const RecordOptions& o) {
   for (;;) {
     if (dds::stop_requested()) break;
     sub.poll(kPollTimeout, sink);
-    const std::int64_t now = dds::monotonic_ns();
+    const std::int64_t now = rt::monotonic_now_ns();
     sink.joiner.drain(now, emit);
     if (now - last_flush_ns >= kFlushPeriod_ns) {
       csv.flush();

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "dds/stop_signal.hpp"
 #include "dds/stream_stats.hpp"
+#include "rt/clock.hpp"
 #include "subscription.hpp"
 
 namespace adrc::tools {
@@ -95,14 +96,14 @@ int run_stats(const StatsOptions& o) {
                dds::describe_bus(config).c_str());
   StatsSink sink;
   sink.warmup_ns = static_cast<std::int64_t>(o.warmup_s * 1e9);
-  const std::int64_t start_ns = dds::monotonic_ns();
+  const std::int64_t start_ns = rt::monotonic_now_ns();
   const auto timeout_ns = static_cast<std::int64_t>(o.common.timeout_s * 1e9);
   const auto duration_ns = static_cast<std::int64_t>(o.common.duration_s * 1e9);
   const auto interval_ns = static_cast<std::int64_t>(o.interval_s * 1e9);
   std::int64_t next_print_ns = start_ns + interval_ns;
   while (!dds::stop_requested()) {
     sub.poll(kPollTimeout, sink);
-    const std::int64_t now = dds::monotonic_ns();
+    const std::int64_t now = rt::monotonic_now_ns();
     if (sink.received == 0) {
       if (timeout_ns > 0 && now - start_ns >= timeout_ns) {
         std::fprintf(stderr, "%s\n",

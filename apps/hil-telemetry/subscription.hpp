@@ -11,6 +11,7 @@
 
 #include "dds/clock.hpp"
 #include "dds/topics.hpp"
+#include "rt/clock.hpp"
 
 namespace adrc::tools {
 
@@ -83,7 +84,7 @@ std::size_t Subscription::drain(std::optional<dds::Reader<T>>& reader,
   for (;;) {
     const dds::TakeResult r = reader->take(buffer);
     if (!r.status.ok()) throw dds::DdsError("dds_take(" + reader->topic_name() + ")", r.status.rc);
-    const Rx base{buffer.info(0), dds::wall_ns(), dds::monotonic_ns()};
+    const Rx base{buffer.info(0), dds::wall_ns(), rt::monotonic_now_ns()};
     for (std::size_t i = 0; i < r.count; ++i) {
       if (!buffer.valid(i)) continue;
       if (vehicle_ && buffer[i].vehicle_id != *vehicle_) continue;

@@ -10,6 +10,7 @@
 
 #include "dds/clock.hpp"
 #include "hil/loop/bus.hpp"
+#include "rt/clock.hpp"
 
 namespace adrc::hil {
 
@@ -26,7 +27,6 @@ void copy_to_array(std::array<T, N>& out, const S (&in)[N]) noexcept {
 }
 
 constexpr std::chrono::milliseconds kWriterIdleWait{10};  // a lost doorbell costs at most this
-constexpr std::chrono::seconds kStallAfter{1};
 
 }  // namespace
 
@@ -66,12 +66,12 @@ dds::Telemetry to_telemetry(const ControllerRecord& r, std::uint16_t vehicle_id,
 }
 
 dds::PlantTruth to_truth(const PlantRecord& r, std::uint16_t vehicle_id, std::uint64_t sample_seq,
-                         std::int64_t period_ns, bool lockstep) noexcept {
+                         std::int64_t period_ns, RunMode mode) noexcept {
   dds::PlantTruth p{};
   p.vehicle_id = vehicle_id;
   p.sample_seq = sample_seq;
   p.step_index = r.step;
-  p.stamp_ns = lockstep ? r.tick_ns : r.tick_ns - r.wake_latency_ns + period_ns;
+  p.stamp_ns = mode == RunMode::lockstep ? r.tick_ns : r.tick_ns - r.wake_latency_ns + period_ns;
   p.t_s = r.t_s;
   copy_to(p.q_WB, r.q_WB);
   copy_to(p.w_WB_B_rad_s, r.w_WB_B);
@@ -142,10 +142,6 @@ void DdsOptions::validate() const {
                                 " is not a power of two in [16, 1048576]");
   }
   reference_limits.validate();  // names the field, its value and the range
-  if (test_stall_ms < 0 || test_stall_ms > 600'000) {
-    throw std::invalid_argument("--test-stall-dds-ms " + std::to_string(test_stall_ms) +
-                                " out of range [0, 600000]");
-  }
 }
 
 template <class R>
@@ -164,7 +160,7 @@ DdsNode<R>::DdsNode(const Config& config, ReferenceMailbox* reference, const Ref
       }()),
       reference_(reference),
       base_(base),
-      wall_minus_monotonic_ns_(dds::wall_ns() - dds::monotonic_ns()) {
+      wall_minus_monotonic_ns_(dds::wall_ns() - rt::monotonic_now_ns()) {
   waitset_.attach(wake_, 0);
   if (reference_ != nullptr) {
     reference_reader_.emplace(bus_.reader<dds::AttitudeReference>());
@@ -192,7 +188,7 @@ void DdsNode<R>::stop() {
 
 template <class R>
 void DdsNode<R>::writer_body() noexcept {
-  if (config_.lockstep) {
+  if (config_.mode == RunMode::lockstep) {
     // Lockstep keeps both RT threads busy; telemetry then takes what CPU is left, after the CSV
     // drain (in User-Mode Linux it took the drain's share and the CSV lost records).
     const sched_param idle{};
@@ -201,7 +197,6 @@ void DdsNode<R>::writer_body() noexcept {
   R r;
   std::uint64_t seq = 0;
   std::int64_t first_ns = 0;
-  bool stalled = config_.options.test_stall_ms <= 0;
   for (;;) {
     const bool stopping = stop_.load(std::memory_order_acquire);
     while (queue_.try_pop(r)) {
@@ -211,18 +206,16 @@ void DdsNode<R>::writer_body() noexcept {
         st = writer_.write(t, r.sent_ns + wall_minus_monotonic_ns_);  // source time: the RT push
       } else {
         const dds::PlantTruth p =
-            to_truth(r, config_.options.vehicle_id, seq, config_.period_ns, config_.lockstep);
+            to_truth(r, config_.options.vehicle_id, seq, config_.period_ns, config_.mode);
         st = writer_.write(p);
       }
       ++seq;
       (st.ok() ? counters_.written : counters_.write_errors)
           .fetch_add(1, std::memory_order_relaxed);
-      const std::int64_t now = dds::monotonic_ns();
-      if (first_ns == 0) first_ns = now;
-      if (!stalled && now - first_ns >= std::chrono::nanoseconds(kStallAfter).count()) {
-        stalled = true;  // TEST ONLY: see DdsOptions::test_stall_ms
-        std::this_thread::sleep_for(std::chrono::milliseconds(config_.options.test_stall_ms));
-        counters_.stalls.fetch_add(1, std::memory_order_relaxed);
+      if (config_.writer_hook) {
+        const std::int64_t now = rt::monotonic_now_ns();
+        if (first_ns == 0) first_ns = now;
+        config_.writer_hook(now - first_ns);
       }
     }
     if (stopping) break;  // emptied after the stop request was seen
@@ -263,7 +256,7 @@ void DdsNode<R>::publish_status() noexcept {
   st.vehicle_id = config_.options.vehicle_id;
   st.node = DdsSampleOf<R>::kNode;
   st.seq = status_seq_++;
-  st.stamp_ns = dds::monotonic_ns();
+  st.stamp_ns = rt::monotonic_now_ns();
   st.uptime_s = static_cast<double>(st.stamp_ns - config_.start_ns) * 1e-9;
   st.armed = s.armed;
   st.failsafe = static_cast<adrc_msg_FailsafeState>(s.failsafe);
@@ -320,10 +313,6 @@ Json DdsNode<R>::summary() const {
   j["telemetry_dropped"] = queue_.dropped();
   j["status_written"] = counters_.status_written.load();
   j["status_errors"] = counters_.status_errors.load();
-  if (config_.options.test_stall_ms > 0) {
-    j["test_stall_ms"] = config_.options.test_stall_ms;
-    j["test_stalls"] = counters_.stalls.load();
-  }
   if (reference_ != nullptr) {
     Json r;
     r["accepted"] = gate_.accepted();
@@ -353,15 +342,17 @@ std::string dds_line(const DdsNode<R>& node) {
 
 template <class R>
 std::unique_ptr<DdsNode<R>> start_dds_node(const DdsOptions& options, std::int64_t period_ns,
-                                           bool lockstep, ReferenceMailbox* reference,
-                                           const ReferenceCommand& base) {
+                                           RunMode mode, ReferenceMailbox* reference,
+                                           const ReferenceCommand& base,
+                                           const std::function<void(std::int64_t)>& writer_hook) {
   if (!options.enabled) return nullptr;
   options.validate();  // a bad option is a usage error, not a DDS failure
   typename DdsNode<R>::Config cfg;
   cfg.options = options;
   cfg.period_ns = period_ns;
-  cfg.lockstep = lockstep;
-  cfg.start_ns = dds::monotonic_ns();
+  cfg.mode = mode;
+  cfg.writer_hook = writer_hook;
+  cfg.start_ns = rt::monotonic_now_ns();
   try {
     return std::make_unique<DdsNode<R>>(cfg, reference, base);
   } catch (const std::exception& e) {
@@ -375,12 +366,12 @@ Json dds_summary(const DdsNode<R>* node) {
   return node != nullptr ? node->summary() : Json{{"enabled", false}};
 }
 
-template std::unique_ptr<DdsNode<ControllerRecord>> start_dds_node(const DdsOptions&, std::int64_t,
-                                                                   bool, ReferenceMailbox*,
-                                                                   const ReferenceCommand&);
-template std::unique_ptr<DdsNode<PlantRecord>> start_dds_node(const DdsOptions&, std::int64_t, bool,
-                                                              ReferenceMailbox*,
-                                                              const ReferenceCommand&);
+template std::unique_ptr<DdsNode<ControllerRecord>> start_dds_node(
+    const DdsOptions&, std::int64_t, RunMode, ReferenceMailbox*, const ReferenceCommand&,
+    const std::function<void(std::int64_t)>&);
+template std::unique_ptr<DdsNode<PlantRecord>> start_dds_node(
+    const DdsOptions&, std::int64_t, RunMode, ReferenceMailbox*, const ReferenceCommand&,
+    const std::function<void(std::int64_t)>&);
 template Json dds_summary(const DdsNode<ControllerRecord>*);
 template Json dds_summary(const DdsNode<PlantRecord>*);
 template std::string dds_line(const DdsNode<ControllerRecord>&);

@@ -2,8 +2,8 @@
 // loop's hand-off points, so that the RT thread never calls DDS.
 //
 //   writer thread  pops the records the RT thread try-pushed into this node's own SpscQueue
-//                  (hil/loop/telemetry_tap.hpp: every N-th record, one try_push, drops counted), and
-//                  writes them: Telemetry (controller) or PlantTruth (plant). It sleeps on a
+//                  (hil/loop/telemetry_tap.hpp: every N-th record, one try_push, drops counted),
+//                  and writes them: Telemetry (controller) or PlantTruth (plant). It sleeps on a
 //                  Doorbell the RT side rings after a push, so a sample leaves within
 //                  microseconds (realtime; in lockstep it polls every 10 ms instead, at
 //                  SCHED_IDLE: the CSV log comes first when the RT threads leave little CPU).
@@ -27,16 +27,18 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <thread>
 
 #include "dds/reference_validation.hpp"
 #include "dds/topics.hpp"
-#include "hil/node/records.hpp"
-#include "hil/node/reference_input.hpp"
 #include "hil/log/summary.hpp"
 #include "hil/loop/telemetry_tap.hpp"
+#include "hil/node/records.hpp"
+#include "hil/node/reference_input.hpp"
+#include "hil/node/run_mode.hpp"
 #include "rt/spsc_queue.hpp"
 
 namespace adrc::hil {
@@ -48,7 +50,7 @@ dds::Telemetry to_telemetry(const ControllerRecord& r, std::uint16_t vehicle_id,
 // realtime: tick - wake latency + period; right after the step in lockstep), so that
 // `hil-telemetry record` joins a Telemetry sample with the truth of the state it measured.
 dds::PlantTruth to_truth(const PlantRecord& r, std::uint16_t vehicle_id, std::uint64_t sample_seq,
-                         std::int64_t period_ns, bool lockstep) noexcept;
+                         std::int64_t period_ns, RunMode mode) noexcept;
 // An accepted AttitudeReference as the RT thread's reference command: HOLD -> hold, ATTITUDE ->
 // attitude_target (slew rate / acceleration as its limits, the final-approach gain of `base`),
 // RATE_PROFILE -> sinusoid (offsets alone: a constant rate). seq is the sender's.
@@ -59,7 +61,8 @@ ReferenceCommand to_command(const dds::AttitudeReference& ref,
 adrc_msg_Health bench_health(const LoopStatus& s, std::uint64_t telemetry_dropped,
                              std::uint32_t references_rejected) noexcept;
 
-// The DDS options of hil-controller and hil-plant (hil/process/dds_cli.hpp adds them to a CLI::App).
+// The DDS options of hil-controller and hil-plant (hil/process/dds_cli.hpp adds them to a
+// CLI::App).
 struct DdsOptions {
   bool enabled = true;                      // --dds / --no-dds
   std::optional<int> domain;                // --domain (else ADRC_DDS_DOMAIN, else 0)
@@ -74,9 +77,6 @@ struct DdsOptions {
   std::size_t queue_capacity = 2048;
   // The controller's reference limits (--reference-max-*); vehicle_id is set from vehicle_id.
   dds::ReferenceLimits reference_limits;
-  // TEST ONLY (--test-stall-dds-ms): the writer thread sleeps this long once, 1 s after its
-  // first sample, to show that the RT loop does not wait for it (its queue's drops count).
-  std::int64_t test_stall_ms = 0;
 
   // The bus after the environment and the options; throws std::invalid_argument.
   dds::BusConfig bus() const;
@@ -94,7 +94,6 @@ struct DdsNodeCounters {
   std::atomic<std::uint32_t> references_accepted{0};   // the gate's counts, mirrored
   std::atomic<std::uint32_t> references_rejected{0};
   std::atomic<std::uint8_t> last_reject_reason{0};  // dds::RejectReason
-  std::atomic<std::uint64_t> stalls{0};             // test stalls done
 };
 
 template <class R>
@@ -120,8 +119,11 @@ class DdsNode {
   struct Config {
     DdsOptions options;
     std::int64_t period_ns = 1'000'000;  // the loop's period (PlantTruth stamps)
-    bool lockstep = false;
+    RunMode mode = RunMode::realtime;
     std::int64_t start_ns = 0;  // the process's start, CLOCK_MONOTONIC (uptime)
+    // A test seam (tests/hil/bridge): called by the writer thread after each sample it wrote,
+    // with the time since its first write [ns]. Empty in the programs.
+    std::function<void(std::int64_t since_first_write_ns)> writer_hook;
   };
 
   // `reference`: the controller's reference mailbox (this node becomes its only writer), with
@@ -137,7 +139,7 @@ class DdsNode {
   // (in User-Mode Linux a context switch costs about a millisecond); the writer polls every 10 ms.
   TelemetryTap<R> tap() noexcept {
     return TelemetryTap<R>(&queue_, config_.options.telemetry_decimation,
-                           config_.lockstep ? nullptr : &bell_, &loop_status_);
+                           config_.mode == RunMode::lockstep ? nullptr : &bell_, &loop_status_);
   }
   // Writes what is queued, publishes the last BenchStatus, joins. Idempotent. Call it after the
   // RT thread has ended, so that the last status carries its final counters.
@@ -191,9 +193,9 @@ std::string dds_line(const DdsNode<R>& node);
 // DdsNode (start_ns: now). Throws std::invalid_argument on a bad option, std::runtime_error
 // "DDS: <why> (domain .., CYCLONEDDS_URI=..); --no-dds runs without it" when DDS cannot start.
 template <class R>
-std::unique_ptr<DdsNode<R>> start_dds_node(const DdsOptions& options, std::int64_t period_ns,
-                                           bool lockstep, ReferenceMailbox* reference,
-                                           const ReferenceCommand& base);
+std::unique_ptr<DdsNode<R>> start_dds_node(
+    const DdsOptions& options, std::int64_t period_ns, RunMode mode, ReferenceMailbox* reference,
+    const ReferenceCommand& base, const std::function<void(std::int64_t)>& writer_hook = {});
 // The summary's "dds" part: node->summary(), or {"enabled": false} for nullptr. After stop().
 template <class R>
 Json dds_summary(const DdsNode<R>* node);

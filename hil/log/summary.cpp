@@ -47,13 +47,13 @@ std::string ms(std::int64_t ns) {
 
 }  // namespace
 
-RunInfo run_info(std::string program, std::string scenario, std::string source, std::string mode,
+RunInfo run_info(std::string program, std::string scenario, std::string source, RunMode mode,
                  std::string iface, bool fd, std::string actuation, double rate_hz) {
   RunInfo r;
   r.program = std::move(program);
   r.scenario = std::move(scenario);
   r.source = std::move(source);
-  r.mode = std::move(mode);
+  r.mode = mode;
   r.iface = std::move(iface);
   r.fd = fd;
   r.actuation = std::move(actuation);
@@ -87,7 +87,7 @@ Json run_info_json(const RunInfo& info) {
   j["program"] = info.program;
   j["scenario"] = info.scenario;
   j["source"] = info.source;
-  j["mode"] = info.mode;
+  j["mode"] = to_string(info.mode);
   j["iface"] = info.iface;
   j["fd"] = info.fd;
   j["actuation"] = info.actuation;

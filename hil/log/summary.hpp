@@ -8,9 +8,10 @@
 #include <string>
 
 #include "hil/loop/controller_loop.hpp"
-#include "hil/node/controller_node.hpp"
 #include "hil/loop/plant_loop.hpp"
+#include "hil/node/controller_node.hpp"
 #include "hil/node/plant_node.hpp"
+#include "hil/node/run_mode.hpp"
 #include "rt/latency_histogram.hpp"
 #include "rt/rt_setup_report.hpp"
 
@@ -23,7 +24,7 @@ struct RunInfo {
   std::string program;   // "hil-controller", "hil-plant"
   std::string scenario;  // name
   std::string source;    // file
-  std::string mode;      // "realtime", "lockstep"
+  RunMode mode = RunMode::realtime;
   std::string iface;
   bool fd = false;
   std::string actuation;  // "torque", "esc"
@@ -32,7 +33,7 @@ struct RunInfo {
   double wall_time_s = 0.0;
 };
 
-RunInfo run_info(std::string program, std::string scenario, std::string source, std::string mode,
+RunInfo run_info(std::string program, std::string scenario, std::string source, RunMode mode,
                  std::string iface, bool fd, std::string actuation, double rate_hz);
 
 Json latency_json(const rt::LatencySummary& s);

@@ -62,7 +62,7 @@ void ControllerLoop::run(const rt::StopFlag& stop) noexcept {
   while (!stop.stop_requested()) {
     const std::int64_t now = rt::monotonic_now_ns();
     std::int64_t until = std::min(node_.next_housekeeping_ns(), now + config_.max_wait_ns);
-    if (!config_.lockstep) until = std::min(until, timer_.deadline().time_ns());
+    if (config_.mode == RunMode::realtime) until = std::min(until, timer_.deadline().time_ns());
     tx_.clear();
     ++result_.wakeups;
     const can::RecvStatus st = bus_.receive(frame_, until - now, time_);
@@ -81,7 +81,7 @@ void ControllerLoop::run(const rt::StopFlag& stop) noexcept {
         rt::Deadline(until).sleep_until();  // a failing socket must not spin the loop
         time_.woke_ns = rt::monotonic_now_ns();
       }
-      if (!config_.lockstep && time_.woke_ns >= timer_.deadline().time_ns()) {
+      if (config_.mode == RunMode::realtime && time_.woke_ns >= timer_.deadline().time_ns()) {
         timer_.on_timeout();
         result_.wake.record_timeout();
       }

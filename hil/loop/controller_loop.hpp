@@ -4,9 +4,9 @@
 // past the next housekeeping frame), hands every frame
 // to the ControllerNode, sends what the node appended in the same cycle (the command first, then
 // any due ArmingStatus / NodeStatus), stamps the record with the send time and pushes it into the
-// SPSC queue (and, with DDS, every N-th into the DDS writer's own queue: hil/loop/telemetry_tap.hpp).
-// On a stop request it sends the node's stop frames (zero command, ArmingStatus 0,
-// NodeStatus OFFLINE) and returns.
+// SPSC queue (and, with DDS, every N-th into the DDS writer's own queue:
+// hil/loop/telemetry_tap.hpp). On a stop request it sends the node's stop frames (zero command,
+// ArmingStatus 0, NodeStatus OFFLINE) and returns.
 //
 // After `warmup_samples` samples it counts the thread's heap allocations (rt::AllocationCounter,
 // needs the rt_alloc_counter library linked into the program) until it returns: result().
@@ -17,9 +17,10 @@
 #include <cstdint>
 
 #include "hil/loop/bus.hpp"
+#include "hil/loop/telemetry_tap.hpp"
 #include "hil/node/controller_node.hpp"
 #include "hil/node/records.hpp"
-#include "hil/loop/telemetry_tap.hpp"
+#include "hil/node/run_mode.hpp"
 #include "rt/event_timer.hpp"
 #include "rt/latency_histogram.hpp"
 #include "rt/loop_stats.hpp"
@@ -34,7 +35,7 @@ struct ControllerLoopConfig {
   std::int64_t max_wait_ns = 50'000'000;
   // Lockstep: samples come as fast as the plant steps, not at the period: no period deadline
   // (no timeouts counted), only housekeeping and max_wait_ns end a wait.
-  bool lockstep = false;
+  RunMode mode = RunMode::realtime;
 };
 
 struct ControllerLoopResult {

@@ -40,7 +40,7 @@ bool PlantLoop::done() const noexcept {
 void PlantLoop::run(const rt::StopFlag& stop) noexcept {
   if (config_.wait_for_controller && !wait_for_controller(stop)) return;
   result_.started_ns = rt::monotonic_now_ns();
-  if (config_.mode == PlantRunMode::lockstep) {
+  if (config_.mode == RunMode::lockstep) {
     run_lockstep(stop);
   } else {
     run_realtime(stop);

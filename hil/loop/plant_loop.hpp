@@ -7,7 +7,8 @@
 //           the wall clock), push the truth record, send the due esc.Status / NodeStatus.
 //           A command answering sample k thus applies from the wake-up after it arrives: one
 //           period of transport delay, as on a real bench.
-// lockstep  send IMU sample k, wait for the command that answers it (hil/node/lockstep.hpp), apply it,
+// lockstep  send IMU sample k, wait for the command that answers it (hil/node/lockstep.hpp), apply
+// it,
 //           step one period, repeat: the run does not depend on timing at all. No answer within
 //           `lockstep_timeout_ns`: sample k is sent again, up to `lockstep_retries` times; then
 //           the run ends with status lockstep_timeout (an error, with the step in the result).
@@ -24,10 +25,11 @@
 #include <optional>
 
 #include "hil/loop/bus.hpp"
+#include "hil/loop/telemetry_tap.hpp"
 #include "hil/node/lockstep.hpp"
 #include "hil/node/plant_node.hpp"
 #include "hil/node/records.hpp"
-#include "hil/loop/telemetry_tap.hpp"
+#include "hil/node/run_mode.hpp"
 #include "rt/alloc_counter.hpp"
 #include "rt/loop_stats.hpp"
 #include "rt/periodic_timer.hpp"
@@ -36,10 +38,8 @@
 
 namespace adrc::hil {
 
-enum class PlantRunMode : std::uint8_t { realtime, lockstep };
-
 struct PlantLoopConfig {
-  PlantRunMode mode = PlantRunMode::realtime;
+  RunMode mode = RunMode::realtime;
   std::int64_t period_ns = 1'000'000;  // the plant's step
   std::uint64_t steps = 0;             // lockstep: steps to run, 0 = until stopped
   std::int64_t duration_ns = 0;        // realtime: plant time to run [ns], 0 = until stopped

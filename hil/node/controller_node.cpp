@@ -139,7 +139,7 @@ bool ControllerNode::on_idle(std::int64_t now_ns, TxBatch& tx, ControllerRecord&
 void ControllerNode::housekeeping(std::int64_t now_ns, TxBatch& tx) noexcept {
   if (now_ns >= next_arming_ns_) {
     // Not armed and nothing to answer: zeros, so that an ESC that just came up sees them.
-    if (!config_.lockstep && !failsafe_.armed() &&
+    if (config_.mode != RunMode::lockstep && !failsafe_.armed() &&
         now_ns - failsafe_.last_sample_ns() > config_.failsafe.imu_timeout_ns) {
       append_zero_command(sample_.sample_counter, now_ns, tx);
     }

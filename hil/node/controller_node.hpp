@@ -15,8 +15,8 @@
 //          unchanged, so that every sample is answered exactly once by the law.
 // ArmingStatus (255 armed / 0 not) goes out at `arming_status_rate_hz` and at once, before the
 // command, when the armed state changes; NodeStatus at `node_status_rate_hz` (health and mode
-// from the failsafe, hil/node/failsafe.hpp; vendor code = arm state | reason << 8). While not armed and
-// the IMU is silent, a zero command goes out with each ArmingStatus (not in lockstep).
+// from the failsafe, hil/node/failsafe.hpp; vendor code = arm state | reason << 8). While not armed
+// and the IMU is silent, a zero command goes out with each ArmingStatus (not in lockstep).
 //
 // Construction validates (throws std::invalid_argument). Every other call is noexcept, allocation
 // free and RT-safe.
@@ -32,6 +32,7 @@
 #include "hil/node/imu_check.hpp"
 #include "hil/node/records.hpp"
 #include "hil/node/reference_input.hpp"
+#include "hil/node/run_mode.hpp"
 
 namespace adrc::hil {
 
@@ -41,7 +42,7 @@ struct ControllerNodeConfig {
   bool fd = false;  // expect ImuFd and send TorqueCommandFd (else the classic frames)
   // Lockstep: no command the plant did not ask for (no zeros while silent: in esc lockstep the
   // plant takes the first RawCommand after sample k as the answer to k).
-  bool lockstep = false;
+  RunMode mode = RunMode::realtime;
   std::size_t esc_count = 4;  // RawCommand length, 1..4
   FailsafeConfig failsafe;
   double arming_status_rate_hz = 10.0;   // (0, 1000]

@@ -5,7 +5,9 @@ find_package(CLI11 REQUIRED)
 add_library(hil_process STATIC
   child_process.cpp
   launcher.cpp
+  options.cpp
   program.cpp
+  programs.cpp
   scenario_nodes.cpp
   shutdown.cpp)
 target_include_directories(hil_process PUBLIC ${PROJECT_SOURCE_DIR})

@@ -48,10 +48,6 @@ inline void add_dds_options(CLI::App& app, DdsOptions& o, dds::BusOptions& bus,
                    "AttitudeReference: largest | |q| - 1 | of a target")
         ->capture_default_str();
   }
-  app.add_option("--test-stall-dds-ms", o.test_stall_ms,
-                 "TEST ONLY: the DDS writer thread sleeps this long once, 1 s after its first "
-                 "sample (shows that the RT loop never waits for DDS; drops are counted)")
-      ->check(CLI::Range(0, 600000));
 }
 
 // Copies the bus options in (after parsing).

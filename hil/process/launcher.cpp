@@ -9,9 +9,11 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "hil/process/child_process.hpp"
-#include "hil/process/program.hpp"
 #include "hil/log/run_join.hpp"
+#include "hil/process/child_process.hpp"
+#include "hil/process/options.hpp"
+#include "hil/process/program.hpp"
+#include "hil/process/scenario_nodes.hpp"
 #include "hil/process/shutdown.hpp"
 #include "sim/metrics.hpp"
 #include "sim/scenario.hpp"
@@ -21,11 +23,12 @@ namespace adrc::hil {
 namespace {
 
 std::vector<std::string> common_args(const LaunchConfig& c) {
-  std::vector<std::string> a = {c.scenario, "--can", c.iface, "--mode", c.mode, "--log", c.out_dir};
+  std::vector<std::string> a = {c.scenario,        "--can", c.iface,  "--mode",
+                                to_string(c.mode), "--log", c.out_dir};
   if (c.fd) a.push_back("--fd");
-  if (!c.actuation.empty()) {
+  if (c.actuation) {
     a.push_back("--actuation");
-    a.push_back(c.actuation);
+    a.push_back(actuation_name(*c.actuation));
   }
   for (const std::string& s : c.overrides) {
     a.push_back("--set");
@@ -74,21 +77,16 @@ void report_failure(std::FILE* err, const char* who, int code, const std::string
 int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
   sim::ScenarioConfig scenario;
   try {
-    std::vector<std::string> overrides = c.overrides;
-    if (!c.actuation.empty()) overrides.push_back("actuation.mode=" + c.actuation);
-    scenario = sim::load_scenario(c.scenario, overrides);
-    if (c.mode != "realtime" && c.mode != "lockstep") {
-      throw std::invalid_argument("--mode " + c.mode + ": allowed realtime, lockstep");
-    }
+    scenario = sim::load_scenario(c.scenario, scenario_overrides(c.overrides, c.actuation));
     make_log_dir(c.out_dir);
     std::ofstream(c.out_dir + "/scenario.yaml", std::ios::trunc) << scenario.effective_yaml;
   } catch (const std::exception& e) {
     std::fprintf(err, "hil-run: error: %s\n", e.what());
     return 2;
   }
-  const double timeout_s = c.timeout_s > 0.0      ? c.timeout_s
-                           : c.mode == "lockstep" ? 60.0 + 20.0 * scenario.duration_s
-                                                  : 60.0 + scenario.duration_s;
+  const double timeout_s = c.timeout_s > 0.0             ? c.timeout_s
+                           : c.mode == RunMode::lockstep ? 60.0 + 20.0 * scenario.duration_s
+                                                         : 60.0 + scenario.duration_s;
   ShutdownSignals signals;  // the children get a clean mask (ChildProcess)
   const std::vector<std::string> args = common_args(c);
   const std::string plant_log = c.out_dir + "/plant.log";
@@ -105,7 +103,7 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
   if (!c.quiet) {
     std::fprintf(out,
                  "hil-run: %s (%s) on %s, %s, %s actuation%s: plant pid %d, controller pid %d\n",
-                 scenario.name.c_str(), c.scenario.c_str(), c.iface.c_str(), c.mode.c_str(),
+                 scenario.name.c_str(), c.scenario.c_str(), c.iface.c_str(), to_string(c.mode),
                  scenario.controller.actuation == control::ActuationKind::esc ? "esc" : "torque",
                  c.fd ? ", CAN FD" : "", plant->pid(), controller->pid());
     std::fflush(out);
@@ -163,7 +161,7 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
   }
   try {
     nlohmann::ordered_json extra;
-    extra["mode"] = c.mode;
+    extra["mode"] = to_string(c.mode);
     extra["iface"] = c.iface;
     extra["fd"] = c.fd;
     extra["plant_exit"] = plant_code;

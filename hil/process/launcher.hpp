@@ -6,7 +6,8 @@
 //   scenario.yaml                the scenario after the overrides
 //   plant.csv, plant-summary.json, plant.log              from hil-plant
 //   controller.csv, controller-summary.json, controller.log  from hil-controller
-//   log.csv, metrics.json        the two logs joined (hil/log/run_join.hpp) in hil-sim's format, and
+//   log.csv, metrics.json        the two logs joined (hil/log/run_join.hpp) in hil-sim's format,
+//   and
 //                                the metrics computed from it by sim's code
 // SIGINT / SIGTERM to the launcher stop both processes the same way. Not RT-safe.
 #pragma once
@@ -17,15 +18,18 @@
 #include <string>
 #include <vector>
 
+#include "control/attitude_controller.hpp"
+#include "hil/node/run_mode.hpp"
+
 namespace adrc::hil {
 
 struct LaunchConfig {
   std::string scenario;                // file
   std::vector<std::string> overrides;  // --set PATH=VALUE
   std::string iface = "vcan0";
-  std::string mode = "realtime";  // realtime | lockstep
+  RunMode mode = RunMode::realtime;
   std::string out_dir;
-  std::string actuation;  // "" (the scenario's), "esc", "torque"
+  std::optional<control::ActuationKind> actuation;  // nullopt: the scenario's
   bool fd = false;
   std::string plant_exe;
   std::string controller_exe;

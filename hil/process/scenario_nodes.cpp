@@ -28,14 +28,15 @@ ControllerNodeConfig controller_node_config(const sim::ScenarioConfig& s,
   c.controller = s.controller;
   c.node_id = o.node_id;
   c.fd = o.fd;
-  c.lockstep = o.lockstep;
+  c.mode = o.mode;
   require_range("hil-controller", "--imu-timeout-periods", o.imu_timeout_periods, 1, 100'000);
   require_range("hil-controller", "--lockstep-imu-timeout", o.lockstep_imu_timeout_s, 0.001, 60.0,
                 "s");
   const double period_s = s.control_period_s();
   c.failsafe.imu_timeout_ns =
-      o.lockstep ? static_cast<std::int64_t>(std::llround(o.lockstep_imu_timeout_s * 1e9))
-                 : static_cast<std::int64_t>(std::llround(o.imu_timeout_periods * period_s * 1e9));
+      o.mode == RunMode::lockstep
+          ? static_cast<std::int64_t>(std::llround(o.lockstep_imu_timeout_s * 1e9))
+          : static_cast<std::int64_t>(std::llround(o.imu_timeout_periods * period_s * 1e9));
   c.failsafe.max_invalid_in_row = o.max_invalid_in_row;
   c.failsafe.rearm_valid_samples = o.rearm_valid_samples;
   c.failsafe.rearm_ramp_samples = o.rearm_ramp_samples;
@@ -50,7 +51,7 @@ PlantNodeConfig plant_node_config(const sim::ScenarioConfig& s, const PlantOptio
   c.controller = s.controller;
   c.imu_rate_hz = s.rates.imu_rate_hz;
   double rate = s.rates.imu_rate_hz;
-  if (!o.lockstep && o.plant_rate_hz > 0.0) {
+  if (o.mode == RunMode::realtime && o.plant_rate_hz > 0.0) {
     require_range("hil-plant", "--plant-rate", o.plant_rate_hz, s.rates.imu_rate_hz, 1e5, "Hz");
     rate = o.plant_rate_hz;
   }

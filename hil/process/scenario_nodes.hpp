@@ -8,6 +8,7 @@
 
 #include "hil/node/controller_node.hpp"
 #include "hil/node/plant_node.hpp"
+#include "hil/node/run_mode.hpp"
 #include "sim/scenario.hpp"
 
 namespace adrc::hil {
@@ -15,7 +16,7 @@ namespace adrc::hil {
 struct ControllerOptions {
   std::uint8_t node_id = can::bench::kControllerNodeId;
   bool fd = false;
-  bool lockstep = false;
+  RunMode mode = RunMode::realtime;
   std::uint32_t imu_timeout_periods = 20;  // realtime: silence that trips the failsafe
   double lockstep_imu_timeout_s = 10.0;    // lockstep: the same, as a time
   std::uint32_t max_invalid_in_row = 5;
@@ -28,7 +29,7 @@ struct PlantOptions {
   std::uint8_t controller_node_id = can::bench::kControllerNodeId;
   std::uint8_t esc_node_id_base = can::bench::kEscNodeIdBase;
   bool fd = false;
-  bool lockstep = false;
+  RunMode mode = RunMode::realtime;
   double plant_rate_hz = 0.0;       // realtime step rate; 0 = the IMU rate
   double command_timeout_s = 0.25;  // ESC and torque command timeout
 };

@@ -13,6 +13,7 @@
 #include "dds/clock.hpp"
 #include "dds/stop_signal.hpp"
 #include "dds/topics.hpp"
+#include "rt/clock.hpp"
 #include "test_samples.hpp"
 
 namespace {
@@ -76,12 +77,12 @@ int run(const Options& o) {
   std::uint64_t write_errors = 0;
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);
-  const std::int64_t start_ns = dds::monotonic_ns();
+  const std::int64_t start_ns = rt::monotonic_now_ns();
   std::uint64_t k = 0;
   for (; !dds::stop_requested() && (count_limit == 0 || k < count_limit); ++k) {
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
     add_ns(next, period_ns);
-    const std::int64_t stamp = dds::monotonic_ns();
+    const std::int64_t stamp = rt::monotonic_now_ns();
     if (!tel_writer.write(test::make_test_telemetry(vehicle, k, stamp, o.rate_hz)).ok()) {
       ++write_errors;
     }

@@ -13,8 +13,8 @@
 
 #include "hil/log/csv.hpp"
 #include "hil/node/loopback.hpp"
-#include "hil/process/scenario_nodes.hpp"
 #include "hil/node/wire_bound.hpp"
+#include "hil/process/scenario_nodes.hpp"
 #include "process_support.hpp"
 #include "sim/log_row.hpp"
 #include "sim/scenario.hpp"
@@ -129,10 +129,10 @@ TEST_F(HilRun, LockstepPaperMeetsTheOfflineThresholdsAndMatchesHilSimWithinTheWi
         sim::load_scenario(test::scenario_file("paper"), {"duration_s=" + duration});
     ControllerOptions co;
     co.fd = fd;
-    co.lockstep = true;
+    co.mode = RunMode::lockstep;
     PlantOptions po;
     po.fd = fd;
-    po.lockstep = true;
+    po.mode = RunMode::lockstep;
     const LoopbackRun mem =
         run_loopback(controller_node_config(s, co), plant_node_config(s, po), s.num_steps());
     const std::vector<PlantRecord> plant = test::read_plant_log(dir / "hil");

@@ -123,10 +123,10 @@ TEST(DdsBridge, TruthIsStampedWhenItsImuSampleGoesOut) {
   }
   const std::int64_t period = 4'000'000;
   // realtime: the next step boundary (the planned wake-up of this tick plus one period).
-  const dds::PlantTruth p = to_truth(r, 2, 5, period, false);
+  const dds::PlantTruth p = to_truth(r, 2, 5, period, RunMode::realtime);
   EXPECT_EQ(p.stamp_ns, r.tick_ns - r.wake_latency_ns + period);
   // lockstep: the next sample goes out right after the step.
-  EXPECT_EQ(to_truth(r, 2, 5, period, true).stamp_ns, r.tick_ns);
+  EXPECT_EQ(to_truth(r, 2, 5, period, RunMode::lockstep).stamp_ns, r.tick_ns);
   EXPECT_EQ(p.vehicle_id, 2);
   EXPECT_EQ(p.sample_seq, 5u);
   EXPECT_EQ(p.step_index, 17u);
@@ -221,9 +221,6 @@ TEST(DdsBridge, OptionsOutOfRangeAreRefusedWithTheirValue) {
   d = o;
   d.status_rate_hz = 2.0;
   refuses(d, "BenchStatus rate");
-  d = o;
-  d.test_stall_ms = -1;
-  refuses(d, "--test-stall-dds-ms -1");
   d = o;
   d.queue_capacity = 1000;
   refuses(d, "--telemetry-queue 1000");

@@ -20,6 +20,8 @@
 #include "dds/reference_builders.hpp"
 #include "dds_test_support.hpp"
 #include "hil/bridge/dds_bridge.hpp"
+#include "rt/clock.hpp"
+#include "stall_hook.hpp"
 
 namespace adrc::hil {
 namespace {
@@ -84,12 +86,12 @@ TEST_F(DdsNodeTest, EveryNthRecordArrivesInOrderStampedAtThePush) {
     auto reader = bus.reader<dds::Telemetry>();
     ASSERT_TRUE(wait_until([&] { return reader.matched_writers().count > 0; }, 10s));
     TelemetryTap<ControllerRecord> tap = node.tap();
-    const std::int64_t offset = dds::wall_ns() - dds::monotonic_ns();
+    const std::int64_t offset = dds::wall_ns() - rt::monotonic_now_ns();
     constexpr std::uint64_t kRecords = 600;
     std::vector<std::int64_t> sent(kRecords);
     for (std::uint64_t k = 0; k < kRecords; ++k) {
       ControllerRecord r = record(k);
-      r.sent_ns = sent[k] = dds::monotonic_ns();
+      r.sent_ns = sent[k] = rt::monotonic_now_ns();
       tap.offer(r);
       if (k % 20 == 0) std::this_thread::sleep_for(1ms);
     }
@@ -295,7 +297,8 @@ TEST_F(DdsNodeTest, BenchStatusAtTenHertzWithTheLoopsCounters) {
 
 TEST_F(DdsNodeTest, AStalledWriterNeverHoldsTheProducerAndItsDropsAreCounted) {
   auto cfg = config("stall");
-  cfg.options.test_stall_ms = 1500;
+  const test::WriterStall stall(1500ms, 1s);
+  cfg.writer_hook = stall.hook();
   cfg.options.queue_capacity = 256;
   DdsNode<ControllerRecord> node(cfg, nullptr, ReferenceCommand{});
   dds::Bus bus(cfg.options.bus());
@@ -307,12 +310,12 @@ TEST_F(DdsNodeTest, AStalledWriterNeverHoldsTheProducerAndItsDropsAreCounted) {
   const auto start = std::chrono::steady_clock::now();
   for (std::uint64_t k = 0; k < offer_ns.size(); ++k) {
     std::this_thread::sleep_until(start + std::chrono::microseconds(1000 * k));
-    const std::int64_t t0 = dds::monotonic_ns();
+    const std::int64_t t0 = rt::monotonic_now_ns();
     tap.offer(record(k));
-    offer_ns[k] = dds::monotonic_ns() - t0;
+    offer_ns[k] = rt::monotonic_now_ns() - t0;
   }
   // The stall lasted 1500 records; the queue held 256: about 1250 dropped.
-  ASSERT_TRUE(wait_until([&] { return node.counters().stalls.load() == 1; }, 5s));
+  ASSERT_TRUE(wait_until([&] { return stall.stalls() == 1; }, 5s));
   const std::uint64_t dropped = node.telemetry_dropped();
   EXPECT_GT(dropped, 800u);
   EXPECT_LT(dropped, 1500u);

@@ -4,7 +4,8 @@
 //     tilt-over-limit, rate-over-limit and wrong-vehicle references to a running hil-controller:
 //     BenchStatus shows each rejection counted with its reason, and the telemetry shows the
 //     controller still on the valid target;
-//   - the DDS writer thread stalled on purpose (--test-stall-dds-ms, test only): the RT loop has
+//   - the DDS writer thread stalled on purpose (hil-controller-stalling: hil-controller with a test
+//   seam): the RT loop has
 //     no more overruns or failsafes than the same run without the stall, and the queue's drops
 //     are counted in BenchStatus and the summary;
 //   - closed loop: hil-reference commands a 20 degree roll step; in what `hil-telemetry record`
@@ -185,6 +186,7 @@ TEST_F(HilDds, InvalidReferencesAreRejectedCountedAndTheValidOneKept) {
 
 struct StallRun {
   Json summary;
+  std::string output;  // the controller's stderr
   std::uint64_t status_dropped_during_run = 0;
 };
 
@@ -201,8 +203,12 @@ TEST_F(HilDds, AStalledDdsThreadNeitherDelaysTheLoopNorGoesUncounted) {
     // A 200 ms IMU timeout (50 periods), as tests/hil-run's realtime runs: a loaded host stalls
     // the guest for ~90 ms now and then, which is not what this test is about.
     more.insert(more.end(), {"--telemetry-queue", "1024", "--imu-timeout-periods", "50"});
-    if (stall) more.insert(more.end(), {"--test-stall-dds-ms", std::to_string(kStallMs)});
-    ChildProcess controller(controller_argv(dir / "c", more), (dir / "controller.out").string());
+    std::vector<std::string> argv = controller_argv(dir / "c", more);
+    if (stall) {  // the same program with a test seam: its DDS writer sleeps once (stall_hook.hpp)
+      argv.insert(argv.begin() + 1, std::to_string(kStallMs));
+      argv[0] = HIL_CONTROLLER_STALLING_EXE;
+    }
+    ChildProcess controller(argv, (dir / "controller.out").string());
     ChildProcess plant(plant_argv(dir / "p", {"--no-dds"}), (dir / "plant.out").string());
     StallRun r;
     std::vector<dds::BenchStatus> st;
@@ -218,6 +224,7 @@ TEST_F(HilDds, AStalledDdsThreadNeitherDelaysTheLoopNorGoesUncounted) {
     plant.signal(SIGTERM);
     EXPECT_EQ(plant.wait_for(20s).value_or(-1), 0);
     r.summary = Json::parse(test::read_text(dir / "c" / "controller-summary.json"));
+    r.output = test::read_text(dir / "controller.out");
     return r;
   };
   const StallRun normal = one_run("dds-nostall", false);
@@ -258,7 +265,10 @@ TEST_F(HilDds, AStalledDdsThreadNeitherDelaysTheLoopNorGoesUncounted) {
   EXPECT_GT(dropped, 700);
   EXPECT_GT(stalled.status_dropped_during_run, 0u);
   EXPECT_LE(stalled.status_dropped_during_run, static_cast<std::uint64_t>(dropped));
-  EXPECT_EQ(stalled.summary["dds"]["test_stalls"], 1);
+  EXPECT_NE(
+      stalled.output.find("test: DDS writer stalled " + std::to_string(kStallMs) + " ms (1 times)"),
+      std::string::npos)
+      << stalled.output;
   EXPECT_EQ(stalled.summary["dds"]["samples_written"].get<int>() + dropped,
             stalled.summary["node"]["records"].get<int>());
 }

@@ -1,7 +1,7 @@
 // hil-controller and hil-plant's DDS options without a bus (labels dds, process): a DDS failure at
 // start-up is a clear error naming the domain and the configuration and pointing to --no-dds,
 // before anything touches the bus; --no-dds starts no participant (the bus error comes instead);
-// bad DDS options are refused with their value; --help lists them, the stall option as test-only.
+// bad DDS options are refused with their value (exit 2); --help lists them and no test-only option.
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
@@ -90,12 +90,12 @@ TEST_F(HilDdsUsage, BadDdsOptionsAreRefusedWithTheirValue) {
       EXPECT_NE(adrc::test::run(argv_of(exe, {"--reference-max-rate", "1"}), 60s).exit_code, 0)
           << "hil-plant takes no references";
     }
-    // Out of CLI11's ranges: usage errors (CLI11's exit code, not 0).
+    // Out of CLI11's ranges: usage errors, exit 2 like every other bad option (not CLI11's own
+    // codes).
     for (const std::vector<std::string>& a : std::vector<std::vector<std::string>>{
              {"--telemetry-decimation", "0"}, {"--domain", "231"}, {"--vehicle-id", "70000"}}) {
       const adrc::test::RunResult r = adrc::test::run(argv_of(exe, a), 60s);
-      EXPECT_NE(r.exit_code, 0) << exe << " " << a[0];
-      EXPECT_NE(r.exit_code, 1) << exe << " " << a[0] << ": not a run-time failure";
+      EXPECT_EQ(r.exit_code, 2) << exe << " " << a[0] << ": " << r.err;
     }
   }
 }
@@ -104,10 +104,12 @@ TEST_F(HilDdsUsage, HelpListsTheDdsOptions) {
   for (const std::string& exe : kPrograms) {
     const adrc::test::RunResult r = adrc::test::run({exe, "--help"}, 30s);
     EXPECT_EQ(r.exit_code, 0);
-    for (const char* opt :
-         {"--no-dds", "--domain", "--topic-prefix", "--vehicle-id", "--telemetry-decimation",
-          "--telemetry-queue", "--test-stall-dds-ms", "TEST ONLY"})
+    for (const char* opt : {"--no-dds", "--domain", "--topic-prefix", "--vehicle-id",
+                            "--telemetry-decimation", "--telemetry-queue"})
       EXPECT_NE(r.out.find(opt), std::string::npos) << exe << " " << opt;
+    // The stalled-writer test uses a test program with a seam (tests/hil/bridge), not an option.
+    for (const char* opt : {"stall", "TEST ONLY"})
+      EXPECT_EQ(r.out.find(opt), std::string::npos) << exe << " " << opt;
     EXPECT_EQ(r.out.find("--reference-max-tilt-deg") != std::string::npos,
               exe == HIL_CONTROLLER_EXE)
         << exe;

@@ -1,8 +1,8 @@
-// The RT loops over a real bus, in one process (hil/loop/controller_loop.hpp, hil/loop/plant_loop.hpp):
-// two sockets on the vcan bus, the controller's and the plant's loops in two threads. In
-// lockstep the records equal the in-memory loopback's exactly (the bus adds nothing but
-// transport); in realtime the loop closes and converges. Label vcan: fails, never skips, without
-// a bus (run through scripts/vcan-sandbox).
+// The RT loops over a real bus, in one process (hil/loop/controller_loop.hpp,
+// hil/loop/plant_loop.hpp): two sockets on the vcan bus, the controller's and the plant's loops in
+// two threads. In lockstep the records equal the in-memory loopback's exactly (the bus adds nothing
+// but transport); in realtime the loop closes and converges. Label vcan: fails, never skips,
+// without a bus (run through scripts/vcan-sandbox).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "hil/loop/controller_loop.hpp"
-#include "hil/node/loopback.hpp"
 #include "hil/loop/plant_loop.hpp"
+#include "hil/node/loopback.hpp"
 #include "hil_test_support.hpp"
 #include "rt/clock.hpp"
 #include "vcan_env.hpp"
@@ -77,13 +77,13 @@ TEST_F(LoopsOnVcan, LockstepOverTheBusEqualsTheInMemoryLoopback) {
     for (bool fd : {false, true}) {
       const ControllerNodeConfig c = [&] {
         ControllerNodeConfig x = test::controller_config(esc, fd);
-        x.lockstep = true;
+        x.mode = RunMode::lockstep;
         x.failsafe.imu_timeout_ns = 10'000'000'000;
         return x;
       }();
       const PlantNodeConfig p = test::plant_config(esc, fd);
       PlantLoopConfig l;
-      l.mode = PlantRunMode::lockstep;
+      l.mode = RunMode::lockstep;
       l.steps = 1500;
       l.start_timeout_ns = 10'000'000'000;
       const Runs bus = run_on_bus(iface_, c, p, l);
@@ -122,7 +122,7 @@ TEST_F(LoopsOnVcan, RealtimeLoopClosesAndConverges) {
     }();
     const PlantNodeConfig p = test::plant_config(esc, false, rate);
     PlantLoopConfig l;
-    l.mode = PlantRunMode::realtime;
+    l.mode = RunMode::realtime;
     l.period_ns = std::llround(1e9 / rate);
     l.duration_ns = 4'000'000'000;
     const Runs bus = run_on_bus(iface_, c, p, l);

@@ -197,7 +197,7 @@ TEST(ControllerNode, HousekeepingRatesAndContents) {
 
 TEST(ControllerNode, InLockstepNoUnaskedCommandGoesOut) {
   ControllerNodeConfig cfg = test::controller_config(true);
-  cfg.lockstep = true;
+  cfg.mode = RunMode::lockstep;
   Harness h(cfg);
   std::size_t commands = 0;
   for (std::int64_t t = 0; t <= 2000 * kMs; t += kMs) {

@@ -1,5 +1,5 @@
-// Controller and plant nodes in one thread with frames passed in memory (hil/node/loopback.hpp): every
-// sample answered once, the same run twice gives the same records, the paper's scenario
+// Controller and plant nodes in one thread with frames passed in memory (hil/node/loopback.hpp):
+// every sample answered once, the same run twice gives the same records, the paper's scenario
 // converges in both actuations, and the wire's quantisation alone moves the paper's run by less
 // than the stated bound against the offline simulation (hil-sim's loop, no wire).
 #include <gtest/gtest.h>
@@ -8,8 +8,8 @@
 #include <cstring>
 
 #include "hil/node/loopback.hpp"
-#include "hil/process/scenario_nodes.hpp"
 #include "hil/node/wire_bound.hpp"
+#include "hil/process/scenario_nodes.hpp"
 #include "hil_test_support.hpp"
 #include "sim/simulation.hpp"
 
@@ -59,10 +59,10 @@ TEST(Loopback, WireQuantisationAloneMovesThePaperRunByLessThanTheStatedBound) {
     const sim::ScenarioConfig s = sim::load_scenario(ADRC_SOURCE_DIR "/scenarios/paper.yaml");
     ControllerOptions co;
     co.fd = fd;
-    co.lockstep = true;
+    co.mode = RunMode::lockstep;
     PlantOptions po;
     po.fd = fd;
-    po.lockstep = true;
+    po.mode = RunMode::lockstep;
     const LoopbackRun wire =
         run_loopback(controller_node_config(s, co), plant_node_config(s, po), s.num_steps());
     sim::Simulation offline(s);
