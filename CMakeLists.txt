@@ -25,6 +25,7 @@ find_package(Threads REQUIRED)
 
 enable_testing()
 
+add_subdirectory(common)
 add_subdirectory(control)
 add_subdirectory(plant)
 add_subdirectory(can)

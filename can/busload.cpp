@@ -7,6 +7,7 @@
 #include "can/bench_frames.hpp"
 #include "can/dronecan/messages.hpp"
 #include "can/dronecan/transport.hpp"
+#include "common/config_error.hpp"
 
 namespace adrc::can::busload {
 namespace {
@@ -18,7 +19,7 @@ std::uint32_t worst_stuff(std::uint32_t exposed_bits) noexcept {
 }
 
 void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument(what);
+  if (!ok) throw ConfigError({"busload", "", -1, "", "", "", what});
 }
 
 std::string number(double v) {
@@ -105,27 +106,27 @@ std::uint32_t classic_frame_bits_exact(const Frame& f) noexcept {
 
 Estimate estimate(const std::vector<FrameSpec>& frames, const Bitrates& rates) {
   require(std::isfinite(rates.nominal_bps) && rates.nominal_bps > 0,
-          "busload: nominal bitrate " + number(rates.nominal_bps) + " bit/s must be > 0");
+          "nominal bitrate " + number(rates.nominal_bps) + " bit/s must be > 0");
   require(std::isfinite(rates.data_bps) && rates.data_bps >= 0,
-          "busload: data bitrate " + number(rates.data_bps) + " bit/s must be >= 0");
+          "data bitrate " + number(rates.data_bps) + " bit/s must be >= 0");
   const double data_bps = rates.data_bps > 0 ? rates.data_bps : rates.nominal_bps;
   Estimate e;
   for (const FrameSpec& spec : frames) {
     require(std::isfinite(spec.rate_hz) && spec.rate_hz >= 0,
-            "busload: " + spec.name + ": rate " + number(spec.rate_hz) + " Hz must be >= 0");
+            "" + spec.name + ": rate " + number(spec.rate_hz) + " Hz must be >= 0");
     FrameLoad fl;
     fl.spec = spec;
     if (spec.fd) {
       require(fd_round_up_len(spec.len) == spec.len,
-              "busload: " + spec.name + ": length " + std::to_string(spec.len) +
+              "" + spec.name + ": length " + std::to_string(spec.len) +
                   " is not a CAN FD length (0..8, 12, 16, 20, 24, 32, 48, 64)");
       const FdBits b = fd_frame_bits(spec.extended, spec.len, spec.brs);
       fl.bits_nominal = b.nominal;
       fl.bits_data = b.data;
     } else {
-      require(spec.len <= kClassicMaxLen, "busload: " + spec.name + ": length " +
-                                              std::to_string(spec.len) + " above 8 (classic)");
-      require(!spec.brs, "busload: " + spec.name + ": BRS on a classic frame");
+      require(spec.len <= kClassicMaxLen,
+              "" + spec.name + ": length " + std::to_string(spec.len) + " above 8 (classic)");
+      require(!spec.brs, "" + spec.name + ": BRS on a classic frame");
       fl.bits_nominal = classic_frame_bits(spec.extended, spec.len);
     }
     fl.seconds_per_frame = fl.bits_nominal / rates.nominal_bps + fl.bits_data / data_bps;
@@ -142,11 +143,10 @@ Estimate estimate(const std::vector<FrameSpec>& frames, const Bitrates& rates) {
 std::vector<FrameSpec> bench_frames(const BenchTraffic& t) {
   for (double r : {t.imu_rate_hz, t.command_rate_hz, t.esc_status_rate_hz, t.arming_rate_hz,
                    t.node_status_rate_hz}) {
-    require(std::isfinite(r) && r >= 0, "busload: rate " + number(r) + " Hz must be >= 0");
+    require(std::isfinite(r) && r >= 0, "rate " + number(r) + " Hz must be >= 0");
   }
-  require(t.escs >= 1 && t.escs <= 20,
-          "busload: escs = " + std::to_string(t.escs) + " outside [1, 20]");
-  require(t.nodes >= -1, "busload: nodes = " + std::to_string(t.nodes) + " must be >= 0");
+  require(t.escs >= 1 && t.escs <= 20, "escs = " + std::to_string(t.escs) + " outside [1, 20]");
+  require(t.nodes >= -1, "nodes = " + std::to_string(t.nodes) + " must be >= 0");
   const bool motors = t.actuation == BenchTraffic::Actuation::motors;
   std::vector<FrameSpec> out;
   auto add_standard = [&](std::string name, std::string from, std::string to, std::uint32_t id,

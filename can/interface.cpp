@@ -14,6 +14,8 @@
 #include <cstring>
 #include <vector>
 
+#include "common/config_error.hpp"
+
 namespace adrc::can {
 
 const char* to_string(BusState state) noexcept {
@@ -288,8 +290,8 @@ void set_restart_ms(std::string_view name_view, std::uint32_t restart_ms) {
 void set_bitrate(std::string_view name_view, std::uint32_t bitrate_bps) {
   const std::string name(name_view);
   if (bitrate_bps == 0 || bitrate_bps > 1'000'000) {
-    throw std::invalid_argument("CAN bitrate " + std::to_string(bitrate_bps) +
-                                " bit/s; allowed: 1 to 1000000 (the nominal, arbitration rate)");
+    throw ConfigError({"CAN interface " + name, "bitrate", -1, std::to_string(bitrate_bps),
+                       "1 to 1000000 (the nominal, arbitration rate)", "bit/s"});
   }
   require_controller(name, "setting the bitrate");
   errno = 0;

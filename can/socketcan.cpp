@@ -15,6 +15,8 @@
 #include <utility>
 
 #include "can/socketcan_codec.hpp"
+#include "common/config_error.hpp"
+#include "common/errno_text.hpp"
 
 namespace adrc::can {
 
@@ -97,7 +99,7 @@ std::string describe_setup_error(SocketErrorKind kind, std::string_view iface,
                                  std::string_view operation, int errno_value) {
   const std::string name(iface);
   std::string what = "CAN socket on '" + name + "': " + std::string(operation);
-  if (errno_value != 0) what += " failed: " + std::string(std::strerror(errno_value));
+  if (errno_value != 0) what += " failed: " + errno_text(errno_value);
   switch (kind) {
     case SocketErrorKind::no_socketcan_in_kernel:
       return what +
@@ -148,33 +150,32 @@ namespace {
 }
 
 void validate(std::string_view iface, const Options& o) {
+  const std::string owner = "CAN socket";
   if (iface.empty() || iface.size() >= IFNAMSIZ) {
-    throw std::invalid_argument("CAN interface name '" + std::string(iface) + "' has " +
-                                std::to_string(iface.size()) + " characters; allowed: 1 to " +
-                                std::to_string(IFNAMSIZ - 1));
+    throw ConfigError(
+        {owner, "interface name", -1,
+         "'" + std::string(iface) + "' (" + std::to_string(iface.size()) + " characters)",
+         "1 to " + std::to_string(IFNAMSIZ - 1) + " characters", ""});
   }
-  if (o.filters.size() > kMaxFilters) {
-    throw std::invalid_argument(std::to_string(o.filters.size()) + " CAN filters; allowed: 0 to " +
-                                std::to_string(kMaxFilters));
-  }
+  require_range(owner, "filters (count)", static_cast<std::int64_t>(o.filters.size()), 0,
+                static_cast<std::int64_t>(kMaxFilters));
   for (std::size_t i = 0; i < o.filters.size(); ++i) {
     const Filter& f = o.filters[i];
     const std::uint32_t width = f.format == Filter::Format::standard ? kStdIdMask : kExtIdMask;
     if ((f.id & ~width) != 0 || (f.mask & ~width) != 0) {
-      throw std::invalid_argument("CAN filter " + std::to_string(i) + ": id " +
-                                  std::to_string(f.id) + " / mask " + std::to_string(f.mask) +
-                                  " exceed the identifier width; allowed: 0 to " +
-                                  std::to_string(width));
+      throw ConfigError({owner, "filter " + std::to_string(i), -1,
+                         "id " + std::to_string(f.id) + " / mask " + std::to_string(f.mask),
+                         "0 to " + std::to_string(width) + " (the identifier width)", ""});
     }
   }
   if ((o.error_mask & ~error_class::all) != 0) {
-    throw std::invalid_argument("CAN error mask " + std::to_string(o.error_mask) +
-                                " has bits outside error_class::all (0 to 0x1FFFFFFF)");
+    throw ConfigError({owner, "error mask", -1, std::to_string(o.error_mask),
+                       "bits of error_class::all (0 to 0x1FFFFFFF)", ""});
   }
   if (o.rcvbuf_bytes < 0 || o.sndbuf_bytes < 0) {
-    throw std::invalid_argument("CAN socket buffer sizes " + std::to_string(o.rcvbuf_bytes) +
-                                " / " + std::to_string(o.sndbuf_bytes) +
-                                " bytes; allowed: 0 (kernel default) or more");
+    throw ConfigError({owner, "buffer sizes", -1,
+                       std::to_string(o.rcvbuf_bytes) + " / " + std::to_string(o.sndbuf_bytes),
+                       "0 (kernel default) or more", "bytes"});
   }
 }
 

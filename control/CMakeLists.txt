@@ -10,5 +10,5 @@ add_library(control STATIC
   reference_generator.cpp
 )
 target_include_directories(control PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(control PUBLIC Eigen3::Eigen)
+target_link_libraries(control PUBLIC adrc_common Eigen3::Eigen)
 adrc_target_defaults(control)

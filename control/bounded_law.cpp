@@ -1,8 +1,7 @@
 // The bounded law of eq (10) with the saturation of eq (9) (bounded_law.hpp).
 #include "control/bounded_law.hpp"
 
-#include <sstream>
-#include <stdexcept>
+#include <string>
 
 #include "control/paper_constants.hpp"
 #include "control/param_checks.hpp"
@@ -11,26 +10,11 @@ namespace adrc::control {
 namespace {
 
 constexpr const char* kOwner = "BoundedLawParams";
-constexpr const char* kAxis[3] = {"x", "y", "z"};
-
-[[noreturn]] void throw_condition(const char* condition, int axis, const std::string& values) {
-  std::ostringstream s;
-  s << kOwner << ": condition " << condition << " of eq (10) violated on axis " << kAxis[axis]
-    << ": " << values;
-  throw std::invalid_argument(s.str());
-}
-
-std::string values(std::initializer_list<std::pair<const char*, double>> named,
-                   const char* verdict) {
-  std::ostringstream s;
-  s.precision(6);
-  const char* sep = "";
-  for (const auto& [name, v] : named) {
-    s << sep << name << " = " << v;
-    sep = ", ";
-  }
-  s << " (" << verdict << ")";
-  return s.str();
+// A condition of eq (10) that `field` breaks on `axis`: `allowed` says what it must satisfy, with
+// the condition's name and the other values it involves.
+[[noreturn]] void throw_condition(const char* field, int axis, double value,
+                                  const std::string& allowed) {
+  throw ConfigError({kOwner, field, axis, value_text(value), allowed, ""});
 }
 
 }  // namespace
@@ -57,21 +41,22 @@ void BoundedLawParams::validate() const {
     const double m1 = m1_Nm(i), m2 = m2_Nm(i), gb = gamma_bar_Nm(i), k0 = k0_Nm(i);
     const double lr3 = 3.0 * lambda_Nm_s_rad(i) * rho_1_s(i);
     if (!(m2 <= gb)) {
-      throw_condition("M2 <= Gamma_bar", i,
-                      values({{"M2", m2}, {"Gamma_bar", gb}}, "M2 > Gamma_bar"));
+      throw_condition(
+          "m2_Nm", i, m2,
+          "<= gamma_bar_Nm = " + value_text(gb) + " (condition M2 <= Gamma_bar of eq (10))");
     }
     if (!(k0 + m1 < m2)) {
-      throw_condition(
-          "K0 + M1 < M2", i,
-          values({{"K0", k0}, {"M1", m1}, {"K0 + M1", k0 + m1}, {"M2", m2}}, "K0 + M1 >= M2"));
+      throw_condition("m1_Nm", i, m1,
+                      "< m2_Nm - k0_Nm = " + value_text(m2 - k0) +
+                          " (condition K0 + M1 < M2 of eq (10); K0 = " + value_text(k0) +
+                          ", M2 = " + value_text(m2) + ")");
     }
     if (!(m1 >= lr3)) {
-      throw_condition("M1 >= 3 lambda rho", i,
-                      values({{"M1", m1},
-                              {"lambda", lambda_Nm_s_rad(i)},
-                              {"rho", rho_1_s(i)},
-                              {"3 lambda rho", lr3}},
-                             "M1 < 3 lambda rho"));
+      throw_condition("m1_Nm", i, m1,
+                      ">= 3 lambda rho = " + value_text(lr3) +
+                          " (condition M1 >= 3 lambda rho of eq (10); lambda = " +
+                          value_text(lambda_Nm_s_rad(i)) + ", rho = " + value_text(rho_1_s(i)) +
+                          ")");
     }
   }
 }

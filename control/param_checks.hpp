@@ -1,9 +1,9 @@
 // Checks shared by the parameter structs of control/. Construction-time only.
 //
 // A check returns the first violation it finds (noexcept, no allocation, so that a run-time setter
-// can reject a bad value without throwing); throw_violation() turns one into the
-// std::invalid_argument of a constructor, with a message naming field, axis, value and allowed
-// range:
+// can reject a bad value without throwing); throw_violation() turns one into the project's
+// configuration error (common/config_error.hpp) of a constructor, naming owner, field, axis,
+// value and allowed range:
 //   "EsoGains: l0_1_s3.z = -1 is out of range; allowed: > 0 and finite"
 #pragma once
 
@@ -12,6 +12,8 @@
 #include <limits>
 #include <optional>
 #include <string>
+
+#include "common/config_error.hpp"
 
 namespace adrc::control {
 
@@ -23,10 +25,10 @@ struct Violation {
   double bound = std::numeric_limits<double>::quiet_NaN();  // printed after `allowed` if not NaN
 };
 
-// Message of a violation, prefixed by the owner (the struct's name). Allocates; not RT-safe.
-std::string describe(const char* owner, const Violation& v);
+// The violation as a configuration issue of `owner` (the struct's name). Allocates; not RT-safe.
+ConfigIssue to_issue(const char* owner, const Violation& v);
 
-// Throws std::invalid_argument(describe(owner, v)). Not RT-safe.
+// Throws ConfigError(to_issue(owner, v)). Not RT-safe.
 [[noreturn]] void throw_violation(const char* owner, const Violation& v);
 
 // Throws if v holds a violation. Not RT-safe.

@@ -19,10 +19,8 @@ std::string to_string(const Eigen::Vector3d& v) {
 }
 
 void fail(std::string_view field, std::string_view value, std::string_view allowed) {
-  std::string msg = "plant config: ";
-  msg.append(field).append(" = ").append(value).append(" is not allowed (allowed: ");
-  msg.append(allowed).append(")");
-  throw std::invalid_argument(msg);
+  throw ConfigError(
+      {"PlantConfig", std::string(field), -1, std::string(value), std::string(allowed), ""});
 }
 
 void in_range(std::string_view field, double value, double lo, double hi) {

@@ -1,10 +1,13 @@
-// Configuration checks shared by the plant's constructors. Not real-time: they throw
-// std::invalid_argument with a message that names the field, the value and the allowed range.
+// Configuration checks shared by the plant's constructors. Not real-time: they throw the project's
+// ConfigError (common/config_error.hpp), owner "PlantConfig", naming the field as a path below the
+// plant's configuration ("imu.gyro.rate_hz"), the value and the allowed range.
 #pragma once
 
 #include <Eigen/Core>
 #include <string>
 #include <string_view>
+
+#include "common/config_error.hpp"
 
 namespace adrc::plant::validate {
 

@@ -8,9 +8,10 @@ add_library(rt STATIC
   memory_lock.cpp
   periodic_timer.cpp
   rt_setup_report.cpp
-  rt_thread.cpp)
+  rt_thread.cpp
+  stop_signals.cpp)
 target_include_directories(rt PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rt PUBLIC Threads::Threads)
+target_link_libraries(rt PUBLIC Threads::Threads adrc_common)
 adrc_target_defaults(rt)
 # Not "librt.a": that name belongs to the C library's librt, which -lrt would pick up.
 set_target_properties(rt PROPERTIES OUTPUT_NAME adrc_rt)

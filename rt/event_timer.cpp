@@ -3,22 +3,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/config_error.hpp"
 #include "rt/periodic_timer.hpp"
 
 namespace adrc::rt {
 
 EventTimer::EventTimer(std::int64_t period_ns, std::int64_t timeout_ns)
     : period_ns_(period_ns), timeout_ns_(timeout_ns) {
-  if (period_ns < PeriodicTimer::kMinPeriodNs || period_ns > PeriodicTimer::kMaxPeriodNs) {
-    throw std::invalid_argument("EventTimer: period_ns " + std::to_string(period_ns) +
-                                " is outside [" + std::to_string(PeriodicTimer::kMinPeriodNs) +
-                                ", " + std::to_string(PeriodicTimer::kMaxPeriodNs) + "]");
-  }
-  if (timeout_ns < 0 || timeout_ns > period_ns * 100) {
-    throw std::invalid_argument("EventTimer: timeout_ns " + std::to_string(timeout_ns) +
-                                " is outside [0, " + std::to_string(period_ns * 100) +
-                                "] (100 periods)");
-  }
+  require_range("EventTimer", "period_ns", period_ns, PeriodicTimer::kMinPeriodNs,
+                PeriodicTimer::kMaxPeriodNs);
+  require_range("EventTimer", "timeout_ns", timeout_ns, 0, period_ns * 100);
 }
 
 void EventTimer::start(std::int64_t start_ns) noexcept {

@@ -3,17 +3,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/config_error.hpp"
 #include "rt/clock.hpp"
 #include "rt/deadline.hpp"
 
 namespace adrc::rt {
 
 PeriodicTimer::PeriodicTimer(std::int64_t period_ns) : period_ns_(period_ns) {
-  if (period_ns < kMinPeriodNs || period_ns > kMaxPeriodNs) {
-    throw std::invalid_argument("PeriodicTimer: period_ns " + std::to_string(period_ns) +
-                                " is outside [" + std::to_string(kMinPeriodNs) + ", " +
-                                std::to_string(kMaxPeriodNs) + "]");
-  }
+  require_range("PeriodicTimer", "period_ns", period_ns, kMinPeriodNs, kMaxPeriodNs);
 }
 
 void PeriodicTimer::start(std::int64_t start_ns) noexcept {

@@ -17,6 +17,8 @@
 #include <system_error>
 #include <utility>
 
+#include "common/config_error.hpp"
+#include "common/errno_text.hpp"
 #include "rt/memory_lock.hpp"
 
 namespace adrc::rt {
@@ -27,14 +29,10 @@ constexpr std::size_t kMaxStackBytes = 256 * 1024 * 1024;
 constexpr std::size_t kMaxNameLength = 15;  // the kernel's TASK_COMM_LEN - 1
 constexpr const char* kDmaLatencyPath = "/dev/cpu_dma_latency";
 
-std::string error_text(const char* call, int error) {
-  return std::string(call) + ": " + std::system_category().message(error);
-}
-
 void set_refused(RtFeatureStatus& f, const char* call, int error) {
   f.outcome = RtOutcome::kRefused;
   f.error = error;
-  f.reason = error_text(call, error);
+  f.reason = errno_text(call, error);
 }
 
 // Leaves room below the prefaulted part for the thread's TLS, its control block and the frames
@@ -62,26 +60,15 @@ std::size_t round_up_to_page(std::size_t bytes) {
 
 void validate(const RtThreadConfig& c) {
   if (c.name.empty() || c.name.size() > kMaxNameLength) {
-    throw std::invalid_argument("RtThreadConfig: name '" + c.name + "' has " +
-                                std::to_string(c.name.size()) + " characters, allowed 1.." +
-                                std::to_string(kMaxNameLength));
+    throw ConfigError({"RtThreadConfig", "name", -1, "'" + c.name + "'",
+                       "1.." + std::to_string(kMaxNameLength) + " characters", ""});
   }
-  const int max_prio = sched_get_priority_max(SCHED_FIFO);
-  if (c.priority < 0 || c.priority > max_prio) {
-    throw std::invalid_argument("RtThreadConfig '" + c.name + "': priority " +
-                                std::to_string(c.priority) + " is outside [0, " +
-                                std::to_string(max_prio) + "] (0 = SCHED_OTHER)");
-  }
-  if (c.cpu && (*c.cpu < 0 || *c.cpu >= CPU_SETSIZE)) {
-    throw std::invalid_argument("RtThreadConfig '" + c.name + "': cpu " + std::to_string(*c.cpu) +
-                                " is outside [0, " + std::to_string(CPU_SETSIZE - 1) + "]");
-  }
-  if (c.stack_bytes < kMinStackBytes || c.stack_bytes > kMaxStackBytes) {
-    throw std::invalid_argument("RtThreadConfig '" + c.name + "': stack_bytes " +
-                                std::to_string(c.stack_bytes) + " is outside [" +
-                                std::to_string(kMinStackBytes) + ", " +
-                                std::to_string(kMaxStackBytes) + "]");
-  }
+  const std::string owner = "RtThreadConfig '" + c.name + "'";
+  require_range(owner, "priority", c.priority, 0, sched_get_priority_max(SCHED_FIFO));
+  if (c.cpu) require_range(owner, "cpu", *c.cpu, 0, CPU_SETSIZE - 1);
+  require_range(owner, "stack_bytes", static_cast<std::int64_t>(c.stack_bytes),
+                static_cast<std::int64_t>(kMinStackBytes),
+                static_cast<std::int64_t>(kMaxStackBytes));
 }
 
 struct RtThread::State {
@@ -148,7 +135,7 @@ int apply_setup(const RtThreadConfig& c, RtSetupReport& r) {
     f.outcome = m.outcome;
     f.error = m.error;
     if (m.outcome == RtOutcome::kRefused) {
-      f.reason = error_text("mlockall", m.error) + ", attempted once per process";
+      f.reason = errno_text("mlockall", m.error) + ", attempted once per process";
     } else if (m.outcome == RtOutcome::kUnavailable) {
       f.reason = "not attempted in a sanitizer build";
     }
@@ -172,7 +159,7 @@ int apply_setup(const RtThreadConfig& c, RtSetupReport& r) {
       if (err == ENOENT) {
         f.outcome = RtOutcome::kUnavailable;
         f.error = err;
-        f.reason = error_text("open", err);
+        f.reason = errno_text("open", err);
       } else {
         set_refused(f, "open", err);
       }

@@ -19,6 +19,7 @@
 #include <string>
 #include <type_traits>
 
+#include "common/config_error.hpp"
 #include "rt/cache_line.hpp"
 
 namespace adrc::rt {
@@ -85,9 +86,8 @@ class SpscQueue {
  private:
   static std::size_t checked(std::size_t capacity) {
     if (capacity == 0 || capacity > kMaxCapacity || (capacity & (capacity - 1)) != 0) {
-      throw std::invalid_argument("SpscQueue: capacity " + std::to_string(capacity) +
-                                  " is not a power of two in [1, " + std::to_string(kMaxCapacity) +
-                                  "]");
+      throw ConfigError({"SpscQueue", "capacity", -1, std::to_string(capacity),
+                         "a power of two in [1, " + std::to_string(kMaxCapacity) + "]", ""});
     }
     return capacity;
   }

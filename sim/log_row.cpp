@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "common/errno_text.hpp"
+
 namespace adrc::sim {
 
 namespace {
@@ -84,8 +86,7 @@ void append_csv_row(const LogRow& r, std::string& out) {
 CsvLogWriter::CsvLogWriter(const std::string& path)
     : path_(path), file_(std::fopen(path.c_str(), "wb")) {
   if (!file_) {
-    throw std::runtime_error(
-        path + ": cannot create the log file: " + std::generic_category().message(errno));
+    throw std::runtime_error(path + ": cannot create the log file: " + errno_text(errno));
   }
   buffer_.reserve(kFlushBytes + 4096);
   buffer_ = csv_header();

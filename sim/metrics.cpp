@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "control/param_checks.hpp"
+
 namespace adrc::sim {
 
 namespace {
@@ -54,18 +56,9 @@ AxisFigures MetricsAccumulator::Axis::figures(std::uint64_t n) const noexcept {
 
 MetricsAccumulator::MetricsAccumulator(const Vec3& gamma_bar_Nm, double settle_time_s)
     : gamma_bar_Nm_(gamma_bar_Nm), settle_time_s_(settle_time_s) {
-  for (int i = 0; i < 3; ++i) {
-    if (!(std::isfinite(gamma_bar_Nm(i)) && gamma_bar_Nm(i) > 0.0)) {
-      throw std::invalid_argument("MetricsAccumulator: gamma_bar_Nm[" + std::to_string(i) +
-                                  "] = " + std::to_string(gamma_bar_Nm(i)) +
-                                  " is out of range; allowed: > 0 and finite");
-    }
-  }
-  if (!(std::isfinite(settle_time_s) && settle_time_s >= 0.0)) {
-    throw std::invalid_argument(
-        "MetricsAccumulator: settle_time_s = " + std::to_string(settle_time_s) +
-        " is out of range; allowed: >= 0 and finite");
-  }
+  control::throw_if("MetricsAccumulator", control::check_positive("gamma_bar_Nm", gamma_bar_Nm));
+  control::throw_if("MetricsAccumulator",
+                    control::check_non_negative("settle_time_s", settle_time_s));
 }
 
 void MetricsAccumulator::add(const MetricsSample& s) noexcept {

@@ -214,7 +214,9 @@ void read_eso(MapReader m, control::AttitudeControllerParams& c) {
     Vec3 w_o = Vec3::Zero();
     m.get("bandwidth_rad_s", w_o);
     if (const auto v = control::check_positive("bandwidth_rad_s", w_o)) {
-      m.source().fail(m.at("bandwidth_rad_s"), "", control::describe(m.path().c_str(), *v));
+      ConfigIssue issue = control::to_issue("", *v);
+      issue.field = m.path_of(issue.field.c_str());
+      m.source().fail(m.at("bandwidth_rad_s"), std::move(issue));
     }
     c.eso_gains = control::EsoGains::bandwidth(w_o);
   }
@@ -349,9 +351,9 @@ void check_range(const YamlSource& src, const std::string& path, double value, d
                  bool lo_open, const std::string& unit) {
   const bool ok = (lo_open ? value > lo : value >= lo) && value <= hi;
   if (ok) return;
-  src.fail_at_path(path, path + " = " + number_text(value) +
-                             " is not allowed (allowed: " + (lo_open ? "(" : "[") +
-                             number_text(lo) + ", " + number_text(hi) + "] " + unit + ")");
+  src.fail_at_path(
+      {"", path, -1, number_text(value),
+       std::string(lo_open ? "(" : "[") + number_text(lo) + ", " + number_text(hi) + "]", unit});
 }
 
 // The plant names a PlantConfig field; the file names a YAML path. They are the same except for
@@ -363,32 +365,32 @@ std::string yaml_path_of_plant_field(const std::string& field) {
   return field;
 }
 
-// Runs a validation of control/; its std::invalid_argument ("Owner: field.axis = value ...")
-// becomes a ScenarioError naming the file, `yaml_path` and the line of the field if the file
-// has it (else of the section).
-template <class F>
-void checked(const YamlSource& src, const std::string& yaml_path, F&& validate) {
+// Runs a validation of control/ or plant/; its ConfigError becomes a ScenarioError naming the
+// file, the YAML path of the field (yaml_path_of(field)) and its line if the file has it (else the
+// line of the section).
+template <class F, class P>
+void checked(const YamlSource& src, P&& yaml_path_of, F&& validate) {
   try {
     validate();
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    const std::size_t owner_end = what.find(": ");
-    const std::size_t field_end = what.find(' ', owner_end + 2);
-    const std::string field = owner_end == std::string::npos
-                                  ? std::string()
-                                  : what.substr(owner_end + 2, field_end - owner_end - 2);
-    src.fail_at_path(yaml_path + "." + field, yaml_path + ": " + what);
+  } catch (const ConfigError& e) {
+    ConfigIssue issue = e.issue();
+    issue.field = yaml_path_of(issue.field);
+    src.fail_at_path(std::move(issue));
   }
+}
+
+// The YAML path of a field below `section`.
+auto below(const std::string& section) {
+  return [section](const std::string& field) { return section + "." + field; };
 }
 
 void validate(YamlSource& src, Parsed& p) {
   ScenarioConfig& s = p.config;
-  if (s.name.empty()) src.fail_at_path("name", "name: must not be empty");
+  if (s.name.empty()) src.fail_at_path({"", "name", -1, "", "", "", "must not be empty"});
   check_range(src, "duration_s", s.duration_s, 0.0, kMaxDurationS, true, "s");
   if (!(s.settle_time_s >= 0.0 && s.settle_time_s < s.duration_s)) {
-    src.fail_at_path("settle_time_s", "settle_time_s = " + number_text(s.settle_time_s) +
-                                          " is not allowed (allowed: [0, duration_s = " +
-                                          number_text(s.duration_s) + ") s)");
+    src.fail_at_path({"", "settle_time_s", -1, number_text(s.settle_time_s),
+                      "[0, duration_s = " + number_text(s.duration_s) + ")", "s"});
   }
   check_range(src, "rates.control_rate_hz", s.rates.control_rate_hz, kMinControlRateHz,
               kMaxControlRateHz, false, "Hz");
@@ -396,19 +398,10 @@ void validate(YamlSource& src, Parsed& p) {
   // Plant: its constructor validates every field.
   apply_rates(s);
   double thrust_at_start_N = 0.0;
-  try {
+  checked(src, yaml_path_of_plant_field, [&] {
     const plant::Plant plant(s.plant);
     thrust_at_start_N = plant.state().thrust_N;
-  } catch (const std::invalid_argument& e) {
-    // "plant config: <field> = <value> is not allowed (allowed: <range>)"
-    std::string what = e.what();
-    const std::string prefix = "plant config: ";
-    if (what.rfind(prefix, 0) == 0) what.erase(0, prefix.size());
-    const std::size_t eq = what.find(" = ");
-    const std::string field = what.substr(0, eq);
-    const std::string path = yaml_path_of_plant_field(field);
-    src.fail_at_path(path, path + (eq == std::string::npos ? ": " + what : what.substr(eq)));
-  }
+  });
 
   // Controller: each part by its own validation, under its YAML section.
   control::AttitudeControllerParams& c = s.controller;
@@ -416,29 +409,36 @@ void validate(YamlSource& src, Parsed& p) {
   if (c.actuation == control::ActuationKind::esc) {
     c.thrust_N = p.thrust_N.value_or(thrust_at_start_N);  // default: hover at t = 0
   }
-  checked(src, "controller.inertia_kg_m2", [&] {
+  checked(src, below("controller"), [&] {
     control::throw_if("AttitudeControllerParams",
                       control::check_positive("inertia_kg_m2", c.inertia_kg_m2));
   });
-  checked(src, "controller.law", [&] { c.law.validate(); });
-  checked(src, "controller.eso",
+  checked(src, below("controller.law"), [&] { c.law.validate(); });
+  checked(src, below("controller.eso"),
           [&] { control::throw_if("EsoGains", c.eso_gains.first_violation()); });
-  checked(src, "controller.mixer", [&] { c.mixer.validate(); });
-  checked(src, "controller.reference", [&] {
+  checked(src, below("controller.mixer"), [&] { c.mixer.validate(); });
+  checked(src, below("controller.reference"), [&] {
     control::ReferenceGeneratorParams r;
     r.period_s = c.period_s;
     r.q_WD_initial = c.q_WD_initial;
     r.profile = c.reference;
     r.validate();
   });
+  // The controller's own fields; its thrust_N is the file's actuation.thrust_N (esc actuation).
   const bool esc_thrust = p.thrust_N && c.actuation == control::ActuationKind::esc;
-  checked(src, esc_thrust ? "actuation.thrust_N" : "controller", [&] { c.validate(); });
+  checked(
+      src,
+      [esc_thrust](const std::string& field) {
+        return esc_thrust && field == "thrust_N" ? std::string("actuation.thrust_N")
+                                                 : "controller." + field;
+      },
+      [&] { c.validate(); });
 }
 
 // Applies one "path=value" override to the document.
 void apply_override(YAML::Node& root, const std::string& text, const std::string& source) {
   const auto bad = [&](const std::string& why) {
-    throw ScenarioError(source + ": --set '" + text + "': " + why);
+    throw ScenarioError(source, "--set '" + text + "': " + why);
   };
   const std::size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0) bad("expected PATH=VALUE");
@@ -529,8 +529,8 @@ ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& s
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    throw ScenarioError(source_name + ":" + std::to_string(e.mark.line + 1) +
-                        ": not valid YAML: " + e.msg);
+    throw ScenarioError(source_name + ":" + std::to_string(e.mark.line + 1),
+                        "not valid YAML: " + e.msg);
   }
   for (const auto& o : overrides) apply_override(root, o, source_name);
   YamlSource src(overrides.empty() ? source_name
@@ -546,7 +546,7 @@ ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& s
 
 ScenarioConfig load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path + ": cannot open the scenario file");
+  if (!in) throw ScenarioError(path, "cannot open the scenario file");
   std::ostringstream text;
   text << in.rdbuf();
   return parse_scenario(text.str(), path, overrides);

@@ -12,23 +12,27 @@ std::string index_path(const std::string& path, std::size_t i) {
   return path + "[" + std::to_string(i) + "]";
 }
 
-std::string line_prefix(const std::string& name, const YAML::Mark& mark) {
-  if (mark.is_null() || mark.line < 0) return name + ": ";
-  return name + ":" + std::to_string(mark.line + 1) + ": ";
+std::string location(const std::string& name, const YAML::Mark& mark) {
+  if (mark.is_null() || mark.line < 0) return name;
+  return name + ":" + std::to_string(mark.line + 1);
 }
 
 }  // namespace
 
 void YamlSource::fail(const YAML::Node& at, const std::string& path,
-                      const std::string& what) const {
-  const YAML::Mark mark = at.IsDefined() ? at.Mark() : YAML::Mark::null_mark();
-  throw ScenarioError(line_prefix(name_, mark) + (path.empty() ? "" : path + ": ") + what);
+                      const std::string& problem) const {
+  fail(at, ConfigIssue{"", path, -1, "", "", "", problem});
 }
 
-void YamlSource::fail_at_path(const std::string& path, const std::string& what) const {
+void YamlSource::fail(const YAML::Node& at, ConfigIssue issue) const {
+  issue.owner = location(name_, at.IsDefined() ? at.Mark() : YAML::Mark::null_mark());
+  throw ScenarioError(std::move(issue));
+}
+
+void YamlSource::fail_at_path(ConfigIssue issue) const {
   // The longest recorded prefix that ends at a path boundary ('.' or '[').
   YAML::Mark mark = YAML::Mark::null_mark();
-  for (std::string p = path; !p.empty();) {
+  for (std::string p = issue.field; !p.empty();) {
     if (const auto it = marks_.find(p); it != marks_.end()) {
       mark = it->second;
       break;
@@ -36,7 +40,8 @@ void YamlSource::fail_at_path(const std::string& path, const std::string& what) 
     const std::size_t cut = p.find_last_of(".[");
     p = cut == std::string::npos ? std::string() : p.substr(0, cut);
   }
-  throw ScenarioError(line_prefix(name_, mark) + what);
+  issue.owner = location(name_, mark);
+  throw ScenarioError(std::move(issue));
 }
 
 void YamlSource::record(const std::string& path, const YAML::Node& node) {
@@ -199,7 +204,7 @@ void MapReader::get(const char* key, Eigen::Matrix3d& out) {
 void MapReader::get(const char* key, std::uint64_t& out) {
   if (!has(key)) return;
   const std::int64_t v = integer(at(key), path_of(key));
-  if (v < 0) source_->fail(at(key), path_of(key), std::to_string(v) + " must be >= 0");
+  if (v < 0) source_->fail(at(key), {"", path_of(key), -1, std::to_string(v), ">= 0", ""});
   out = static_cast<std::uint64_t>(v);
 }
 
@@ -212,7 +217,7 @@ void MapReader::require(std::initializer_list<const char*> keys) {
     if (has(key)) continue;
     const std::string what = std::string("missing required key '") + key + "'";
     if (path_.empty()) source_->fail(node_, "", what);
-    source_->fail_at_path(path_, path_ + ": " + what);
+    source_->fail_at_path({"", path_, -1, "", "", "", what});
   }
 }
 

@@ -22,12 +22,18 @@
 #include <utility>
 #include <vector>
 
+#include "common/config_error.hpp"
+
 namespace adrc::sim {
 
-// A scenario that cannot be used: the message names the file, the YAML path and what is wrong.
-class ScenarioError : public std::invalid_argument {
+// A scenario that cannot be used: the project's configuration error (common/config_error.hpp)
+// with "file:line" as its owner and the YAML path as its field.
+class ScenarioError : public ConfigError {
  public:
-  using std::invalid_argument::invalid_argument;
+  using ConfigError::ConfigError;
+  // "where: problem" for what is not about one value (a file that cannot be read, bad YAML).
+  ScenarioError(const std::string& where, const std::string& problem)
+      : ConfigError({where, "", -1, "", "", "", problem}) {}
 };
 
 // The document being read: its name for messages and the line of every path that was read.
@@ -36,11 +42,13 @@ class YamlSource {
   explicit YamlSource(std::string name) : name_(std::move(name)) {}
   const std::string& name() const noexcept { return name_; }
 
-  // "name:line: path: what" (line from `at`, 1-based; left out if unknown).
+  // "name:line: path: problem" (line from `at`, 1-based; left out if unknown).
   [[noreturn]] void fail(const YAML::Node& at, const std::string& path,
-                         const std::string& what) const;
-  // "name:line: what" with the line of the longest recorded prefix of `path`, if any.
-  [[noreturn]] void fail_at_path(const std::string& path, const std::string& what) const;
+                         const std::string& problem) const;
+  // The issue at the line of `at`; its field is the YAML path.
+  [[noreturn]] void fail(const YAML::Node& at, ConfigIssue issue) const;
+  // The issue at the line of the longest recorded prefix of its field (a YAML path), if any.
+  [[noreturn]] void fail_at_path(ConfigIssue issue) const;
   void record(const std::string& path, const YAML::Node& node);
 
  private:

@@ -9,7 +9,6 @@
 #include <string>
 
 #include "dds/clock.hpp"
-#include "hil/loop/bus.hpp"
 #include "rt/clock.hpp"
 
 namespace adrc::hil {

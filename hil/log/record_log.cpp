@@ -3,11 +3,13 @@
 #include <cerrno>
 #include <cstring>
 
+#include "common/errno_text.hpp"
+
 namespace adrc::hil {
 
 TextFile::TextFile(const std::string& path) : path_(path), file_(std::fopen(path.c_str(), "wb")) {
   if (file_ == nullptr) {
-    throw std::runtime_error(path + ": cannot create: " + std::strerror(errno));
+    throw std::runtime_error(path + ": cannot create: " + errno_text(errno));
   }
 }
 
@@ -18,13 +20,13 @@ TextFile::~TextFile() {
 void TextFile::write(const std::string& text) {
   if (file_ == nullptr) throw std::runtime_error(path_ + ": write after close");
   if (!text.empty() && std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
-    throw std::runtime_error(path_ + ": write failed: " + std::strerror(errno));
+    throw std::runtime_error(path_ + ": write failed: " + errno_text(errno));
   }
 }
 
 void TextFile::flush() {
   if (file_ != nullptr && std::fflush(file_) != 0) {
-    throw std::runtime_error(path_ + ": write failed: " + std::strerror(errno));
+    throw std::runtime_error(path_ + ": write failed: " + errno_text(errno));
   }
 }
 

@@ -1,6 +1,6 @@
 // The non-RT side of the telemetry hand-off: a thread that takes the records the RT thread pushed
-// into an rt::SpscQueue and hands each to every sink: the CSV file now; the next issue adds a DDS
-// writer (Telemetry, PlantTruth) as one more RecordSink next to it, with no change to the RT side.
+// into an rt::SpscQueue and hands each to every sink (the CSV file). The DDS writer has a queue of
+// its own (hil/loop/telemetry_tap.hpp), so that a stalled DDS thread never costs the log a record.
 //
 // The thread polls the queue (it sleeps `idle_sleep` when the queue is empty), so the RT thread
 // never waits for it; a full queue drops records on the RT side (SpscQueue::dropped()).

@@ -18,7 +18,7 @@ Json allocations_json(bool counted, std::uint64_t count, std::uint64_t after, st
   return j;
 }
 
-Json bus_json(const Bus& bus, const RxDispatcher& rx, const DronecanSender& tx) {
+Json bus_json(const CanBus& bus, const RxDispatcher& rx, const DronecanSender& tx) {
   Json j;
   j["sent"] = bus.tx_counters().sent;
   j["send_dropped"] = bus.tx_counters().dropped;
@@ -99,7 +99,7 @@ Json run_info_json(const RunInfo& info) {
 
 Json controller_summary(const RunInfo& info, const rt::RtSetupReport& report,
                         const ControllerNode& node, const ControllerLoopResult& loop,
-                        const Bus& bus, std::uint64_t records_dropped) {
+                        const CanBus& bus, std::uint64_t records_dropped) {
   Json j = run_info_json(info);
   j["rt"] = rt_json(report);
   j["allocations"] =
@@ -166,7 +166,7 @@ Json controller_summary(const RunInfo& info, const rt::RtSetupReport& report,
 }
 
 Json plant_summary(const RunInfo& info, const rt::RtSetupReport& report, const PlantNode& node,
-                   const PlantLoopResult& loop, const Bus& bus, std::uint64_t records_dropped) {
+                   const PlantLoopResult& loop, const CanBus& bus, std::uint64_t records_dropped) {
   Json j = run_info_json(info);
   j["status"] = to_string(loop.status);
   if (loop.status == PlantLoopStatus::lockstep_timeout) j["failed_step"] = loop.failed_step;

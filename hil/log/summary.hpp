@@ -42,9 +42,9 @@ Json run_info_json(const RunInfo& info);
 
 Json controller_summary(const RunInfo& info, const rt::RtSetupReport& report,
                         const ControllerNode& node, const ControllerLoopResult& loop,
-                        const Bus& bus, std::uint64_t records_dropped);
+                        const CanBus& bus, std::uint64_t records_dropped);
 Json plant_summary(const RunInfo& info, const rt::RtSetupReport& report, const PlantNode& node,
-                   const PlantLoopResult& loop, const Bus& bus, std::uint64_t records_dropped);
+                   const PlantLoopResult& loop, const CanBus& bus, std::uint64_t records_dropped);
 
 // The one line printed at exit, e.g. "hil-controller: SIGTERM after 20.1 s: 5000 samples,
 // failsafes 0, RT allocations after warm-up 0, ...".

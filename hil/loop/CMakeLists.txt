@@ -1,7 +1,7 @@
 # hil_loop: the RT loops of both processes (hil/loop/controller_loop.hpp, plant_loop.hpp) and their
 # bus (a SocketCAN socket per role) and hand-offs (telemetry tap, doorbell).
 add_library(hil_loop STATIC
-  bus.cpp
+  can_bus.cpp
   controller_loop.cpp
   plant_loop.cpp
   telemetry_tap.cpp)

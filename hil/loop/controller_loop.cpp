@@ -9,7 +9,7 @@
 
 namespace adrc::hil {
 
-ControllerLoop::ControllerLoop(ControllerNode& node, Bus& bus,
+ControllerLoop::ControllerLoop(ControllerNode& node, CanBus& bus,
                                rt::SpscQueue<ControllerRecord>& records,
                                const ControllerLoopConfig& config)
     : node_(node),

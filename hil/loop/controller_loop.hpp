@@ -16,7 +16,7 @@
 
 #include <cstdint>
 
-#include "hil/loop/bus.hpp"
+#include "hil/loop/can_bus.hpp"
 #include "hil/loop/telemetry_tap.hpp"
 #include "hil/node/controller_node.hpp"
 #include "hil/node/records.hpp"
@@ -53,7 +53,7 @@ struct ControllerLoopResult {
 
 class ControllerLoop {
  public:
-  ControllerLoop(ControllerNode& node, Bus& bus, rt::SpscQueue<ControllerRecord>& records,
+  ControllerLoop(ControllerNode& node, CanBus& bus, rt::SpscQueue<ControllerRecord>& records,
                  const ControllerLoopConfig& config);
 
   // The DDS hand-off (hil/loop/telemetry_tap.hpp): each record also goes to the tap, and the loop's
@@ -71,7 +71,7 @@ class ControllerLoop {
   LoopStatus loop_status() const noexcept;
 
   ControllerNode& node_;
-  Bus& bus_;
+  CanBus& bus_;
   rt::SpscQueue<ControllerRecord>& records_;
   TelemetryTap<ControllerRecord> tap_;
   ControllerLoopConfig config_;

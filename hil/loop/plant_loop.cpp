@@ -20,7 +20,7 @@ const char* to_string(PlantLoopStatus s) noexcept {
   return "?";
 }
 
-PlantLoop::PlantLoop(PlantNode& node, Bus& bus, rt::SpscQueue<PlantRecord>& records,
+PlantLoop::PlantLoop(PlantNode& node, CanBus& bus, rt::SpscQueue<PlantRecord>& records,
                      const PlantLoopConfig& config)
     : node_(node),
       bus_(bus),

@@ -24,7 +24,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "hil/loop/bus.hpp"
+#include "hil/loop/can_bus.hpp"
 #include "hil/loop/telemetry_tap.hpp"
 #include "hil/node/lockstep.hpp"
 #include "hil/node/plant_node.hpp"
@@ -76,7 +76,7 @@ struct PlantLoopResult {
 
 class PlantLoop {
  public:
-  PlantLoop(PlantNode& node, Bus& bus, rt::SpscQueue<PlantRecord>& records,
+  PlantLoop(PlantNode& node, CanBus& bus, rt::SpscQueue<PlantRecord>& records,
             const PlantLoopConfig& config);
 
   // The DDS hand-off (hil/loop/telemetry_tap.hpp): each truth record also goes to the tap, and the
@@ -97,7 +97,7 @@ class PlantLoop {
   void count_allocations_after_warmup() noexcept;
 
   PlantNode& node_;
-  Bus& bus_;
+  CanBus& bus_;
   rt::SpscQueue<PlantRecord>& records_;
   TelemetryTap<PlantRecord> tap_;
   PlantLoopConfig config_;

@@ -1,13 +1,13 @@
-// The RT side of the DDS hand-off: what a real-time loop gives the DDS threads (hil/bridge/dds_bridge.hpp)
-// besides its CSV record, without depending on DDS itself.
+// The RT side of the DDS hand-off: what a real-time loop gives the DDS threads
+// (hil/bridge/dds_bridge.hpp) besides its CSV record, without depending on DDS itself.
 //
 //   TelemetryTap<R>  every N-th record (decimation) is try-pushed into a second SpscQueue, the
 //                    DDS writer's own (one try_push per sink: a stalled DDS thread fills only its
 //                    queue, whose drops are counted, never the CSV's), then the Doorbell wakes the
 //                    writer thread if it sleeps.
 //   LoopStatus       the loop's counters for BenchStatus, written into a Mailbox every cycle
-//   (latest
-//                    wins), so the status thread never reads the RT thread's plain counters.
+//                    (latest wins), so the status thread never reads the RT thread's plain
+//                    counters.
 // A default TelemetryTap is off (no DDS): offer() and status() do nothing.
 // offer(), status() and Doorbell::ring() are noexcept and RT-safe (no allocation, no lock; ring()
 // makes one eventfd write only when the writer thread sleeps). The rest is set-up.

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <variant>
 
-#include "hil/node/checks.hpp"
+#include "common/config_error.hpp"
 
 namespace adrc::hil {
 

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 
+#include "common/config_error.hpp"
 #include "control/mixer.hpp"
-#include "hil/node/checks.hpp"
 
 namespace adrc::hil {
 

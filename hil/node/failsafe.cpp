@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "hil/node/checks.hpp"
+#include "common/config_error.hpp"
 
 namespace adrc::hil {
 

@@ -3,15 +3,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/config_error.hpp"
+
 namespace adrc::hil {
 
 namespace dc = can::dronecan;
 
 DronecanSender::DronecanSender(std::uint8_t node_id) : node_id_(node_id) {
-  if (node_id == 0 || node_id > dc::kMaxNodeId) {
-    throw std::invalid_argument("DronecanSender: node_id = " + std::to_string(node_id) +
-                                " is outside [1, 127]");
-  }
+  require_range("DronecanSender", "node_id", node_id, 1, dc::kMaxNodeId);
 }
 
 RxDispatcher::RxDispatcher() : reassembler_(dc::ReassemblerConfig{dc::accept_bench_messages}) {}

@@ -3,8 +3,8 @@
 //   DronecanSender  a node's DroneCAN output: encode -> transfer ID (TransferIdTable) -> frames;
 //   RxDispatcher    every received frame to one event: a bench frame by its 11-bit ID, or an
 //                   extended frame through the Reassembler into a decoded DroneCAN message.
-// The sockets (hil/loop/bus.hpp) send a TxBatch and feed the dispatcher; the in-process loopback
-// (hil/node/loopback.hpp) passes the same batches from one node to the other.
+// The sockets (hil/loop/can_bus.hpp) send a TxBatch and feed the dispatcher; the in-process
+// loopback (hil/node/loopback.hpp) passes the same batches from one node to the other.
 //
 // Every function is noexcept, allocation free and RT-safe, except the constructors where noted.
 #pragma once
@@ -48,7 +48,7 @@ class TxBatch {
   std::uint64_t overflows_ = 0;
 };
 
-// When a received frame arrived (filled by the socket side, hil/loop/bus.hpp).
+// When a received frame arrived (filled by the socket side, hil/loop/can_bus.hpp).
 struct RxTime {
   std::int64_t kernel_realtime_ns = 0;  // the kernel's receive time stamp, CLOCK_REALTIME [ns]
   std::int64_t rx_ns = 0;               // the same on CLOCK_MONOTONIC [ns] (now if no stamp)

@@ -6,8 +6,8 @@
 #include <variant>
 
 #include "can/bench_frames.hpp"
+#include "common/config_error.hpp"
 #include "control/mixer.hpp"
-#include "hil/node/checks.hpp"
 #include "hil/node/lumped.hpp"
 
 namespace adrc::hil {

@@ -1,7 +1,7 @@
 // What leaves the real-time threads: one trivially copyable record per controller cycle and per
-// plant step, pushed through an rt::SpscQueue to a non-RT thread that writes the CSV log (and,
-// in the next issue, publishes DDS Telemetry / PlantTruth: every field of those IDL types is
-// here, see dds/idl/adrc_hil.idl).
+// plant step, pushed through an rt::SpscQueue to a non-RT thread that writes the CSV log, and
+// through a second one to the DDS writer (Telemetry / PlantTruth: every field of those IDL types
+// is here, see dds/idl/adrc_hil.idl).
 //
 // visit_fields(record, visitor) lists every field once, with its CSV column name and unit, for
 // the header, the row writer and the reader (hil/log/csv.hpp): one list, no second copy to keep in

@@ -1,7 +1,7 @@
 // The controller's reference input: a trivially copyable copy of control::ReferenceProfile that
 // a non-RT thread writes into an rt::Mailbox and the RT thread reads every sample (latest wins,
-// never blocks). In this issue the scenario's reference is the only writer (the mailbox starts
-// with it, so nothing is written); the next issue feeds it from DDS (AttitudeReference).
+// never blocks). The mailbox starts with the scenario's reference; the DDS status thread writes
+// every accepted AttitudeReference into it (hil/bridge/dds_bridge.hpp).
 // Conversions are pure and RT-safe.
 #pragma once
 

@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "common/errno_text.hpp"
+
 extern char** environ;
 
 namespace adrc::hil {
@@ -40,7 +42,7 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::stri
   posix_spawnattr_destroy(&attr);
   if (rc != 0) {
     pid_ = -1;
-    throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
+    throw std::runtime_error("cannot start " + argv[0] + ": " + errno_text(rc));
   }
 }
 

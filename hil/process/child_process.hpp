@@ -1,7 +1,7 @@
 // A program started by the launcher (hil-run): its stdout and stderr appended to a file, its
 // signal mask and dispositions reset (the launcher itself blocks SIGINT / SIGTERM, see
-// hil/process/shutdown.hpp), waited for with a timeout, signalled by pid. Move-only; the destructor kills
-// (SIGKILL) and reaps a child that still runs. Not RT-safe.
+// rt/stop_signals.hpp), waited for with a timeout, signalled by pid. Move-only; the destructor
+// kills (SIGKILL) and reaps a child that still runs. Not RT-safe.
 #pragma once
 
 #include <sys/types.h>

@@ -14,7 +14,7 @@
 #include "hil/process/options.hpp"
 #include "hil/process/program.hpp"
 #include "hil/process/scenario_nodes.hpp"
-#include "hil/process/shutdown.hpp"
+#include "rt/stop_signals.hpp"
 #include "sim/metrics.hpp"
 #include "sim/scenario.hpp"
 
@@ -87,7 +87,7 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
   const double timeout_s = c.timeout_s > 0.0             ? c.timeout_s
                            : c.mode == RunMode::lockstep ? 60.0 + 20.0 * scenario.duration_s
                                                          : 60.0 + scenario.duration_s;
-  ShutdownSignals signals;  // the children get a clean mask (ChildProcess)
+  rt::StopSignals signals;  // the children get a clean mask (ChildProcess)
   const std::vector<std::string> args = common_args(c);
   const std::string plant_log = c.out_dir + "/plant.log";
   const std::string controller_log = c.out_dir + "/controller.log";
@@ -133,7 +133,7 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
   const int controller_code = stop(*controller, std::chrono::seconds(10));
   if (interrupted) {
     std::fprintf(err, "hil-run: %s: both processes stopped; logs in %s\n",
-                 ShutdownSignals::name(*interrupted), c.out_dir.c_str());
+                 rt::StopSignals::name(*interrupted), c.out_dir.c_str());
     return 130;
   }
   int status = 0;

@@ -15,13 +15,13 @@ rt::RtThreadConfig rt_thread_config(const std::string& name, int priority, std::
   return c;
 }
 
-std::string wait_for_end(rt::RtThread& thread, ShutdownSignals& signals, double duration_s) {
+std::string wait_for_end(rt::RtThread& thread, rt::StopSignals& signals, double duration_s) {
   const auto start = std::chrono::steady_clock::now();
   for (;;) {
     if (thread.finished()) return "finished";
     if (const std::optional<int> s = signals.wait(std::chrono::milliseconds(20))) {
       thread.request_stop();
-      return ShutdownSignals::name(*s);
+      return rt::StopSignals::name(*s);
     }
     if (duration_s > 0.0 &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >=

@@ -6,8 +6,8 @@
 #include <optional>
 #include <string>
 
-#include "hil/process/shutdown.hpp"
 #include "rt/rt_thread.hpp"
+#include "rt/stop_signals.hpp"
 
 namespace adrc::hil {
 
@@ -18,7 +18,7 @@ rt::RtThreadConfig rt_thread_config(const std::string& name, int priority, std::
 // Waits until the thread's body returns ("finished"), a signal comes (its name; the thread is
 // then asked to stop), or duration_s > 0 has passed ("duration"; the thread is asked to stop).
 // Returns why it ended; the thread has not been joined yet.
-std::string wait_for_end(rt::RtThread& thread, ShutdownSignals& signals, double duration_s);
+std::string wait_for_end(rt::RtThread& thread, rt::StopSignals& signals, double duration_s);
 
 // Creates the folder (and parents); throws std::runtime_error naming it when it cannot.
 void make_log_dir(const std::string& dir);

@@ -156,7 +156,7 @@ ExitStatus run_controller(const ControllerProgramOptions& o, const sim::Scenario
                           const ProgramHooks& hooks) {
   const ProcessOptions& p = o.process;
   const ControllerNodeConfig cfg = controller_node_config(scenario, with_process(o.node, p));
-  ShutdownSignals signals;  // before any thread
+  rt::StopSignals signals;  // before any thread
   make_log_dir(p.log_dir);
   ControllerLoopConfig loop_cfg;
   loop_cfg.period_ns = to_ns(cfg.controller.period_s);
@@ -168,7 +168,7 @@ ExitStatus run_controller(const ControllerProgramOptions& o, const sim::Scenario
   const std::unique_ptr<DdsNode<ControllerRecord>> dds =
       start_dds_node<ControllerRecord>(p.dds, loop_cfg.period_ns, p.mode, &reference,
                                        to_command(cfg.controller.reference), hooks.dds_writer);
-  Bus bus = Bus::open(p.iface, BusRole::controller, p.fd);
+  CanBus bus = CanBus::open(p.iface, BusRole::controller, p.fd);
   CsvSink<ControllerRecord> csv(p.log_dir + "/controller.csv");
   rt::SpscQueue<ControllerRecord> queue(kCsvQueueRecords);
   RecordDrain<ControllerRecord> drain(queue, {&csv});
@@ -198,13 +198,13 @@ ExitStatus run_plant(const PlantProgramOptions& o, const sim::ScenarioConfig& sc
                      const ProgramHooks& hooks) {
   const ProcessOptions& p = o.process;
   const PlantNodeConfig cfg = plant_node_config(scenario, with_process(o.node, p));
-  ShutdownSignals signals;  // before any thread
+  rt::StopSignals signals;  // before any thread
   make_log_dir(p.log_dir);
   const PlantLoopConfig loop_cfg = plant_loop_config(o, cfg, scenario);
   // DDS first: a DDS failure is reported as such, whatever the bus.
   const std::unique_ptr<DdsNode<PlantRecord>> dds = start_dds_node<PlantRecord>(
       p.dds, loop_cfg.period_ns, p.mode, nullptr, ReferenceCommand{}, hooks.dds_writer);
-  Bus bus = Bus::open(p.iface, BusRole::plant, p.fd);
+  CanBus bus = CanBus::open(p.iface, BusRole::plant, p.fd);
   CsvSink<PlantRecord> csv(p.log_dir + "/plant.csv");
   rt::SpscQueue<PlantRecord> queue(kCsvQueueRecords);
   RecordDrain<PlantRecord> drain(queue, {&csv});

@@ -4,16 +4,17 @@
 #include <stdexcept>
 #include <string>
 
-#include "hil/node/checks.hpp"
+#include "common/config_error.hpp"
 
 namespace adrc::hil {
 
 void check_bench_rates(const sim::ScenarioConfig& s) {
   if (s.rates.imu_rate_hz != s.rates.control_rate_hz) {
-    throw std::invalid_argument(
-        s.source + ": rates.imu_rate_hz = " + std::to_string(s.rates.imu_rate_hz) +
-        " differs from rates.control_rate_hz = " + std::to_string(s.rates.control_rate_hz) +
-        "; on the bench the controller runs once per IMU sample: set both to the same rate");
+    // On the bench the controller runs once per IMU sample.
+    throw ConfigError({s.source, "rates.imu_rate_hz", -1, value_text(s.rates.imu_rate_hz),
+                       "rates.control_rate_hz = " + value_text(s.rates.control_rate_hz) +
+                           " (the controller runs once per IMU sample: set both to the same rate)",
+                       "Hz"});
   }
 }
 

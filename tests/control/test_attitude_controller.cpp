@@ -355,7 +355,7 @@ TEST(AttitudeController, ConstructionRejectsBadParametersNamingThem) {
   cases.push_back({p, "EsoParams: inertia_kg_m2.y = -1 is out of range"});
   p = AttitudeControllerParams{};
   p.law.m2_Nm.x() = 0.02;
-  cases.push_back({p, "BoundedLawParams: condition M2 <= Gamma_bar"});
+  cases.push_back({p, "BoundedLawParams: m2_Nm.x = 0.02 is out of range; allowed: <= gamma_bar_Nm"});
   p = AttitudeControllerParams{};
   p.mixer.motor.k_m_Nm_per_rad2s2 = 0.0;
   cases.push_back({p, "MixerParams: motor.k_m_Nm_per_rad2s2 = 0 is out of range"});

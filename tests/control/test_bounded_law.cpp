@@ -141,8 +141,8 @@ TEST(BoundedLawConditions, M2MustNotExceedGammaBar) {
   BoundedLawParams p = BoundedLawParams::recommended();
   p.m2_Nm.z() = 5e-3;  // Gamma_bar_3 = 4.6e-3
   EXPECT_EQ(message_of(p),
-            "BoundedLawParams: condition M2 <= Gamma_bar of eq (10) violated on axis z: "
-            "M2 = 0.005, Gamma_bar = 0.0046 (M2 > Gamma_bar)");
+            "BoundedLawParams: m2_Nm.z = 0.005 is out of range; allowed: <= gamma_bar_Nm = "
+            "0.0046 (condition M2 <= Gamma_bar of eq (10))");
   p.m2_Nm.z() = 4.6e-3;  // equality is allowed
   EXPECT_NO_THROW(BoundedLaw{p});
 }
@@ -151,8 +151,8 @@ TEST(BoundedLawConditions, K0PlusM1MustStayBelowM2) {
   BoundedLawParams p = BoundedLawParams::recommended();
   p.m1_Nm.x() = 5.6e-3;  // K0 + M1 = 9.6e-3 = M2: the inequality is strict
   EXPECT_EQ(message_of(p),
-            "BoundedLawParams: condition K0 + M1 < M2 of eq (10) violated on axis x: "
-            "K0 = 0.004, M1 = 0.0056, K0 + M1 = 0.0096, M2 = 0.0096 (K0 + M1 >= M2)");
+            "BoundedLawParams: m1_Nm.x = 0.0056 is out of range; allowed: < m2_Nm - k0_Nm = "
+            "0.0056 (condition K0 + M1 < M2 of eq (10); K0 = 0.004, M2 = 0.0096)");
   p.m1_Nm.x() = 5.59e-3;
   EXPECT_NO_THROW(BoundedLaw{p});
 }
@@ -161,8 +161,8 @@ TEST(BoundedLawConditions, M1MustCoverThreeLambdaRho) {
   BoundedLawParams p = BoundedLawParams::recommended();
   p.rho_1_s.y() = 10.0;  // 3 * 1.76e-4 * 10 = 5.28e-3 > M1 = 5e-3
   EXPECT_EQ(message_of(p),
-            "BoundedLawParams: condition M1 >= 3 lambda rho of eq (10) violated on axis y: "
-            "M1 = 0.005, lambda = 0.000176, rho = 10, 3 lambda rho = 0.00528 (M1 < 3 lambda rho)");
+            "BoundedLawParams: m1_Nm.y = 0.005 is out of range; allowed: >= 3 lambda rho = 0.00528 "
+            "(condition M1 >= 3 lambda rho of eq (10); lambda = 0.000176, rho = 10)");
   p.m1_Nm.y() = 3.0 * 1.76e-4 * 10.0;  // equality is allowed
   p.m2_Nm.y() = 9.6e-3;
   EXPECT_NO_THROW(BoundedLaw{p});

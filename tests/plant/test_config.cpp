@@ -5,6 +5,7 @@
 #include <functional>
 #include <limits>
 
+#include "common/config_error.hpp"
 #include "plant_test_util.hpp"
 
 namespace adrc::plant {
@@ -79,9 +80,11 @@ TEST(PlantConfig, MessagesGiveTheValueAndTheRange) {
   try {
     Plant p(c);
     FAIL();
-  } catch (const std::invalid_argument& e) {
+  } catch (const ConfigError& e) {
     EXPECT_STREQ(e.what(),
-                 "plant config: integrator_step_s = 0.5 is not allowed (allowed: [1e-06, 0.01])");
+                 "PlantConfig: integrator_step_s = 0.5 is out of range; allowed: [1e-06, 0.01]");
+    EXPECT_EQ(e.issue().field, "integrator_step_s");
+    EXPECT_EQ(e.issue().value, "0.5");
   }
 }
 

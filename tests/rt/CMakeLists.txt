@@ -1,6 +1,6 @@
 # tests for rt/
 #   test_rt_unit     pure logic: histogram, queue and mailbox on one thread, timer arithmetic
-#   test_rt_threads  two-thread stress of the hand-offs, RtThread (also run under TSan)
+#   test_rt_threads  two-thread stress of the hand-offs, RtThread, stop signals (also under TSan)
 #   test_rt_timing   real sleeps against the clock (not under sanitizers)
 #   test_rt_refusal  a child process without privileges: the fallback and its report
 function(adrc_rt_test name labels)
@@ -13,7 +13,8 @@ endfunction()
 adrc_rt_test(test_rt_unit unit
   test_latency_histogram.cpp test_mailbox.cpp test_setup_report.cpp test_spsc_queue.cpp
   test_timers.cpp)
-adrc_rt_test(test_rt_threads threads test_handoff_stress.cpp test_rt_thread.cpp)
+adrc_rt_test(test_rt_threads threads test_handoff_stress.cpp test_rt_thread.cpp
+  test_stop_signals.cpp)
 adrc_rt_test(test_rt_timing nosan test_timer_timing.cpp)
 adrc_rt_test(test_rt_refusal unit test_rt_refusal.cpp)
 

@@ -80,23 +80,24 @@ TEST(RtThreadConfig, RejectsOutOfRangeFieldsNamingValueAndRange) {
   for (int p : {-1, 100, 1000}) {
     RtThreadConfig b = c;
     b.priority = p;
-    expect_invalid(b, "priority " + std::to_string(p) + " is outside [0, 99]");
+    expect_invalid(b, "priority = " + std::to_string(p) + " is out of range; allowed: [0, 99]");
   }
   for (int cpu : {-1, CPU_SETSIZE, 5000}) {
     RtThreadConfig b = c;
     b.cpu = cpu;
-    expect_invalid(b, "cpu " + std::to_string(cpu) + " is outside [0, 1023]");
+    expect_invalid(b, "cpu = " + std::to_string(cpu) + " is out of range; allowed: [0, 1023]");
   }
   for (std::size_t s :
        {std::size_t{0}, std::size_t{16384}, std::size_t{65535}, std::size_t{512} * 1024 * 1024}) {
     RtThreadConfig b = c;
     b.stack_bytes = s;
-    expect_invalid(b, "stack_bytes " + std::to_string(s) + " is outside [65536, 268435456]");
+    expect_invalid(
+        b, "stack_bytes = " + std::to_string(s) + " is out of range; allowed: [65536, 268435456]");
   }
   for (const char* name : {"", "a-name-of-16-chr"}) {
     RtThreadConfig b = c;
     b.name = name;
-    expect_invalid(b, "allowed 1..15");
+    expect_invalid(b, "allowed: 1..15 characters");
   }
 }
 

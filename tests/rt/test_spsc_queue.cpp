@@ -19,7 +19,7 @@ TEST(SpscQueue, RejectsCapacitiesThatAreNotPowersOfTwoInRange) {
       SpscQueue<int> q(bad);
       ADD_FAILURE() << "capacity " << bad << " accepted";
     } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("capacity " + std::to_string(bad)), std::string::npos)
+      EXPECT_NE(std::string(e.what()).find("capacity = " + std::to_string(bad)), std::string::npos)
           << e.what();
       EXPECT_NE(std::string(e.what()).find("power of two"), std::string::npos) << e.what();
     }

@@ -98,7 +98,7 @@ TEST(PeriodicTimer, RejectsPeriodsOutsideRange) {
       PeriodicTimer t(bad);
       ADD_FAILURE() << bad;
     } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("period_ns " + std::to_string(bad)), std::string::npos)
+      EXPECT_NE(std::string(e.what()).find("period_ns = " + std::to_string(bad)), std::string::npos)
           << e.what();
     }
   }
@@ -122,7 +122,7 @@ TEST(EventTimer, RejectsBadPeriodsAndTimeouts) {
     EventTimer t(1'000'000, 100'000'001);
     ADD_FAILURE();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("timeout_ns 100000001"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("timeout_ns = 100000001"), std::string::npos) << e.what();
   }
   EXPECT_NO_THROW(EventTimer(1'000'000, 100'000'000));
 }

@@ -67,7 +67,7 @@ TEST(HilSimProcess, BadScenarioGivesOneClearLineAndExitTwo) {
   const ProcessResult bad_set =
       run(hil_sim(test::scenario_file("paper"), dir / "out", "--set duration_s=0"));
   EXPECT_EQ(bad_set.status, 2);
-  EXPECT_THAT(bad_set.out, HasSubstr("duration_s = 0 is not allowed (allowed: (0, 86400] s)"));
+  EXPECT_THAT(bad_set.out, HasSubstr("duration_s = 0 s is out of range; allowed: (0, 86400] s"));
 }
 
 TEST(HilSimProcess, UnwritableOutputDirectoryExitsOne) {

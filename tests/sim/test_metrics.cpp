@@ -114,7 +114,7 @@ TEST(Metrics, ConstructionRejectsBadBoundsAndSettlingTimes) {
   try {
     MetricsAccumulator acc(Vec3(1, 0, 1), 0.0);
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("gamma_bar_Nm[1] = 0"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("gamma_bar_Nm.y = 0"));
   }
 }
 

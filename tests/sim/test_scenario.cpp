@@ -241,7 +241,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"integer is fractional", "name: bad\nduration_s: 2\nseed: 1.5\n", "seed",
                 "expected an integer, got '1.5'", 3},
         BadFile{"integer is negative", "name: bad\nduration_s: 2\nseed: -3\n", "seed",
-                "-3 must be >= 0", 3},
+                "seed = -3 is out of range; allowed: >= 0", 3},
         BadFile{"raw commands of the wrong length",
                 "name: bad\nduration_s: 2\ninitial: {esc_command_raw: [1, 2, 3]}\n",
                 "initial.esc_command_raw", "expected a sequence of 4 integers, got 3", 3},
@@ -259,16 +259,18 @@ INSTANTIATE_TEST_SUITE_P(
         // out of range: control/'s validation, under its YAML section
         BadFile{"negative M1", kLawNegative.c_str(), "controller.law",
                 "m1_Nm.x = -0.005 is out of range; allowed: > 0", 5},
-        BadFile{"M1 < 3 lambda rho", kLawTooSmall.c_str(), "controller.law", "M1 >= 3 lambda rho",
-                4},
-        BadFile{"K0 + M1 >= M2", kLawTooBig.c_str(), "controller.law", "K0 + M1 < M2", 4},
+        // a condition of eq (10): at the line of the field it constrains
+        BadFile{"M1 < 3 lambda rho", kLawTooSmall.c_str(), "controller.law.m1_Nm.y = 0.004",
+                "M1 >= 3 lambda rho", 5},
+        BadFile{"K0 + M1 >= M2", kLawTooBig.c_str(), "controller.law.m1_Nm.z = 0.0027",
+                "K0 + M1 < M2", 5},
         BadFile{"ESO not Hurwitz",
                 "name: bad\nduration_s: 2\ncontroller:\n  eso: {l2_1_s: [1, 1, 1], l1_1_s2: [1, "
                 "1, 1], l0_1_s3: [0.5, 0.5, 5]}\n",
                 "controller.eso", "l0_1_s3.z = 5", 4},
         BadFile{"negative bandwidth",
                 "name: bad\nduration_s: 2\ncontroller:\n  eso: {bandwidth_rad_s: [60, -1, 60]}\n",
-                "controller.eso: bandwidth_rad_s.y = -1", "allowed: > 0", 4},
+                "controller.eso.bandwidth_rad_s.y = -1", "allowed: > 0", 4},
         BadFile{"nominal inertia zero",
                 "name: bad\nduration_s: 2\ncontroller:\n  inertia_kg_m2: [1e-5, 0, 1e-5]\n",
                 "controller.inertia_kg_m2", "inertia_kg_m2.y = 0", 4},
@@ -414,7 +416,7 @@ TEST(Scenario, BadOverridesAreRejectedWithTheirText) {
     ADD_FAILURE() << "accepted";
   } catch (const ScenarioError& e) {
     EXPECT_THAT(e.what(), HasSubstr("with --set duration_s=-2"));
-    EXPECT_THAT(e.what(), HasSubstr("duration_s = -2 is not allowed"));
+    EXPECT_THAT(e.what(), HasSubstr("duration_s = -2 s is out of range"));
   }
 }
 

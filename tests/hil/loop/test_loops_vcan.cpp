@@ -36,8 +36,8 @@ std::vector<R> drain(rt::SpscQueue<R>& q) {
 
 Runs run_on_bus(const std::string& iface, const ControllerNodeConfig& c, const PlantNodeConfig& p,
                 const PlantLoopConfig& plant_loop) {
-  Bus controller_bus = Bus::open(iface, BusRole::controller, c.fd);
-  Bus plant_bus = Bus::open(iface, BusRole::plant, p.fd);
+  CanBus controller_bus = CanBus::open(iface, BusRole::controller, c.fd);
+  CanBus plant_bus = CanBus::open(iface, BusRole::plant, p.fd);
   rt::SpscQueue<ControllerRecord> cq(1 << 14);
   rt::SpscQueue<PlantRecord> pq(1 << 14);
   ControllerNode controller(c, rt::monotonic_now_ns());

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/config_error.hpp"
 #include "hil/node/failsafe.hpp"
 
 namespace adrc::hil {
@@ -236,9 +237,12 @@ TEST(Failsafe, RejectsEachBadFieldNamingIt) {
     try {
       Failsafe f(cfg);
       ADD_FAILURE() << c.field << " accepted";
-    } catch (const std::invalid_argument& e) {
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.issue().owner, "FailsafeConfig");
+      EXPECT_EQ(e.issue().field, c.field);
       EXPECT_NE(std::string(e.what()).find(c.field), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("outside"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("is out of range; allowed: ["), std::string::npos)
+          << e.what();
     }
   }
 }

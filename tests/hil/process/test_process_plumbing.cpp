@@ -1,5 +1,5 @@
-// The processes' plumbing (hil/process/shutdown.hpp, hil/process/child_process.hpp): the blocked
-// stop signals are taken by wait(); a child's exit code, signal and output.
+// The processes' plumbing (hil/process/child_process.hpp): a child's exit code, signal and output,
+// and a clean signal mask in the child of a process that blocks the stop signals.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "hil/process/child_process.hpp"
-#include "hil/process/shutdown.hpp"
+#include "rt/stop_signals.hpp"
 
 namespace adrc::hil {
 namespace {
@@ -17,18 +17,6 @@ namespace {
 std::filesystem::path temp_file(const std::string& name) {
   return std::filesystem::temp_directory_path() /
          ("adrc-hil-unit-" + std::to_string(::getpid()) + "-" + name);
-}
-
-TEST(ShutdownSignals, BlockedSignalsAreTakenByWait) {
-  ShutdownSignals signals;
-  EXPECT_FALSE(signals.wait(std::chrono::milliseconds(10)));
-  for (int s : {SIGTERM, SIGINT, SIGHUP}) {
-    ::kill(::getpid(), s);  // blocked: pending, not delivered
-    const std::optional<int> got = signals.wait(std::chrono::milliseconds(1000));
-    ASSERT_TRUE(got);
-    EXPECT_EQ(*got, s);
-  }
-  EXPECT_STREQ(ShutdownSignals::name(SIGTERM), "SIGTERM");
 }
 
 TEST(ChildProcess, ExitCodesSignalsOutputAndAMissingProgram) {
@@ -45,7 +33,7 @@ TEST(ChildProcess, ExitCodesSignalsOutputAndAMissingProgram) {
   EXPECT_EQ(tail_lines(out.string(), 1), "to-err\n");
   {
     // The launcher blocks SIGTERM; the child must not inherit that.
-    ShutdownSignals blocked;
+    rt::StopSignals blocked;
     ChildProcess p({"/bin/sleep", "30"}, out.string());
     EXPECT_FALSE(p.wait_for(std::chrono::milliseconds(50)));
     p.signal(SIGTERM);

@@ -1,4 +1,4 @@
-#include "hil/loop/bus.hpp"
+#include "hil/loop/can_bus.hpp"
 
 #include <ctime>
 #include <utility>
@@ -38,8 +38,8 @@ can::Options bus_options(BusRole role, bool fd) {
   return o;
 }
 
-Bus Bus::open(const std::string& iface, BusRole role, bool fd) {
-  return Bus(can::Socket::open(iface, bus_options(role, fd)));
+CanBus CanBus::open(const std::string& iface, BusRole role, bool fd) {
+  return CanBus(can::Socket::open(iface, bus_options(role, fd)));
 }
 
 std::int64_t realtime_minus_monotonic_ns() noexcept {
@@ -48,7 +48,7 @@ std::int64_t realtime_minus_monotonic_ns() noexcept {
   return rt::to_ns(real) - rt::monotonic_now_ns();
 }
 
-can::RecvStatus Bus::receive(can::Frame& out, std::int64_t timeout_ns, RxTime& time) noexcept {
+can::RecvStatus CanBus::receive(can::Frame& out, std::int64_t timeout_ns, RxTime& time) noexcept {
   const can::RecvResult r = socket_.receive(out, timeout_ns);
   time.woke_ns = rt::monotonic_now_ns();
   switch (r.status) {
@@ -72,7 +72,7 @@ can::RecvStatus Bus::receive(can::Frame& out, std::int64_t timeout_ns, RxTime& t
   return r.status;
 }
 
-std::size_t Bus::send(const TxBatch& batch) noexcept {
+std::size_t CanBus::send(const TxBatch& batch) noexcept {
   std::size_t n = 0;
   for (const can::Frame& f : batch.view()) {
     switch (socket_.send(f)) {

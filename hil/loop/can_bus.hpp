@@ -38,11 +38,11 @@ struct BusRxCounters {
   std::uint64_t errors = 0;  // receive() failed
 };
 
-class Bus {
+class CanBus {
  public:
   // Opens `iface` for `role`. Throws can::SocketError (no SocketCAN, no such interface, down,
   // no CAN FD on the interface when fd is asked, ...) with the message to print. Not RT-safe.
-  static Bus open(const std::string& iface, BusRole role, bool fd);
+  static CanBus open(const std::string& iface, BusRole role, bool fd);
 
   // Waits up to timeout_ns (<= 0: do not wait) for one frame. RT-safe.
   can::RecvStatus receive(can::Frame& out, std::int64_t timeout_ns, RxTime& time) noexcept;
@@ -57,7 +57,7 @@ class Bus {
   const can::Socket& socket() const noexcept { return socket_; }
 
  private:
-  explicit Bus(can::Socket socket) noexcept : socket_(std::move(socket)) {}
+  explicit CanBus(can::Socket socket) noexcept : socket_(std::move(socket)) {}
   can::Socket socket_;
   BusTxCounters tx_;
   BusRxCounters rx_;
