@@ -29,8 +29,8 @@ void Entity::reset() noexcept {
   handle_ = 0;
 }
 
-Participant::Participant(dds_domainid_t domain_id)
-    : Entity(check(dds_create_participant(domain_id, nullptr, nullptr),
+Participant::Participant(dds_domainid_t domain_id, const Qos* qos)
+    : Entity(check(dds_create_participant(domain_id, qos != nullptr ? qos->get() : nullptr, nullptr),
                    "dds_create_participant(domain " + std::to_string(domain_id) + ")")),
       domain_id_(domain_id) {}
 

@@ -57,8 +57,9 @@ class Entity {
 
 class Participant : public Entity {
  public:
-  // Joins DDS domain `domain_id` with the configuration of CYCLONEDDS_URI (if set).
-  explicit Participant(dds_domainid_t domain_id);
+  // Joins DDS domain `domain_id` with the configuration of CYCLONEDDS_URI (if set), and the
+  // participant QoS `qos` if given (e.g. DDS Security's properties, dds/security.hpp).
+  explicit Participant(dds_domainid_t domain_id, const Qos* qos = nullptr);
   dds_domainid_t domain_id() const noexcept { return domain_id_; }
 
  private:

@@ -56,6 +56,11 @@ Qos& Qos::keep_last(std::int32_t depth) {
   return *this;
 }
 
+Qos& Qos::property(const std::string& name, const std::string& value) {
+  dds_qset_prop(qos_, name.c_str(), value.c_str());
+  return *this;
+}
+
 Qos& Qos::keep_all() {
   dds_qset_history(qos_, DDS_HISTORY_KEEP_ALL, 0);
   return *this;

@@ -18,6 +18,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <string>
 
 namespace adrc::dds {
 
@@ -49,6 +50,8 @@ class Qos {
   Qos& keep_all();
   // Throws std::invalid_argument unless lease > 0.
   Qos& liveliness(dds_liveliness_kind_t kind, std::chrono::nanoseconds lease);
+  // A property (participant QoS: e.g. the dds.sec.* of DDS Security, dds/security.hpp).
+  Qos& property(const std::string& name, const std::string& value);
 
  private:
   dds_qos_t* qos_;

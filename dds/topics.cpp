@@ -63,12 +63,30 @@ std::string BusConfig::topic_name(std::string_view type_name) const {
 std::string describe_bus(const BusConfig& config) {
   const char* uri = std::getenv("CYCLONEDDS_URI");
   return "domain " + std::to_string(config.domain_id) + ", CYCLONEDDS_URI=" +
-         (uri != nullptr && *uri != '\0' ? std::string(uri) : "unset (Cyclone defaults)");
+         (uri != nullptr && *uri != '\0' ? std::string(uri) : "unset (Cyclone defaults)") +
+         (config.security ? ", DDS Security " + describe_security(*config.security) : "");
 }
+
+namespace {
+
+Participant join(const BusConfig& config) {
+  if (!config.security) return Participant(config.domain_id);
+  const Qos qos = security_qos(*config.security);
+  try {
+    return Participant(config.domain_id, &qos);
+  } catch (const DdsError& e) {
+    throw DdsError(e.call() + " with DDS Security (" + describe_security(*config.security) +
+                       "): Cyclone refused the credentials or could not load its security "
+                       "plugins; its log says why",
+                   e.code());
+  }
+}
+
+}  // namespace
 
 Bus::Bus(const BusConfig& config)
     : config_((config.validate(), config)),
-      participant_(config.domain_id),
+      participant_(join(config)),
       telemetry_(participant_, config.topic_name<Telemetry>()),
       truth_(participant_, config.topic_name<PlantTruth>()),
       reference_(participant_, config.topic_name<AttitudeReference>()),

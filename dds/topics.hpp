@@ -14,12 +14,14 @@
 
 #include <dds/dds.h>
 
+#include <optional>
 #include <string>
 #include <string_view>
 
 #include "dds/entity.hpp"
 #include "dds/idl/adrc_hil.h"
 #include "dds/qos.hpp"
+#include "dds/security.hpp"
 
 namespace adrc::dds {
 
@@ -69,6 +71,8 @@ inline constexpr int kMaxDomainId = 230;
 struct BusConfig {
   int domain_id = 0;
   std::string topic_prefix{kDefaultTopicPrefix};
+  // DDS Security on (the credentials of one role, dds/security.hpp) or off (default).
+  std::optional<Security> security;
 
   // Defaults overridden by ADRC_DDS_DOMAIN / ADRC_DDS_TOPIC_PREFIX; throws like validate().
   static BusConfig from_env();
@@ -86,10 +90,12 @@ struct BusConfig {
 // Parses a domain id ("0".."230"); throws std::invalid_argument naming `what` and the range.
 int parse_domain_id(std::string_view text, std::string_view what);
 
-// "domain 0, CYCLONEDDS_URI=<value or 'unset (Cyclone defaults)'>": for error messages.
+// "domain 0, CYCLONEDDS_URI=<value or 'unset (Cyclone defaults)'>[, DDS Security role R from
+// DIR]": for error messages.
 std::string describe_bus(const BusConfig& config);
 
-// One participant on the configured domain and the four topics.
+// One participant on the configured domain (with DDS Security if configured: call
+// check_security() first for a clear error) and the four topics.
 class Bus {
  public:
   explicit Bus(const BusConfig& config);

@@ -122,12 +122,14 @@ dds::BusConfig DdsOptions::bus() const {
   dds::BusConfig c = dds::BusConfig::from_env();
   if (domain) c.domain_id = *domain;
   if (topic_prefix) c.topic_prefix = *topic_prefix;
+  c.security = security;
   c.validate();
   return c;
 }
 
 void DdsOptions::validate() const {
-  (void)bus();
+  const dds::BusConfig c = bus();
+  if (c.security) dds::check_security(*c.security, c.domain_id, c.topic_prefix, topic_use);
   if (telemetry_decimation < 1 || telemetry_decimation > 1'000'000) {
     throw std::invalid_argument("--telemetry-decimation " + std::to_string(telemetry_decimation) +
                                 " out of range [1, 1000000]");

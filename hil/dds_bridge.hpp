@@ -64,6 +64,8 @@ struct DdsOptions {
   bool enabled = true;                      // --dds / --no-dds
   std::optional<int> domain;                // --domain (else ADRC_DDS_DOMAIN, else 0)
   std::optional<std::string> topic_prefix;  // --topic-prefix (else ADRC_DDS_TOPIC_PREFIX, "adrc")
+  std::optional<dds::Security> security;    // --dds-security DIR --dds-role ROLE (off: none)
+  dds::TopicUse topic_use;                  // what the node publishes / reads (security check)
   std::uint16_t vehicle_id = 1;             // --vehicle-id: key of what it publishes, and the only
                                             // vehicle whose references the controller accepts
   std::uint32_t telemetry_decimation = 1;   // --telemetry-decimation N: every N-th cycle

@@ -15,7 +15,9 @@ inline void add_dds_options(CLI::App& app, DdsOptions& o, dds::BusOptions& bus,
                             const std::string& publishes, bool references = false) {
   app.add_flag("--dds,!--no-dds", o.enabled,
                "publish " + publishes + " and BenchStatus over DDS (default on; --no-dds: none)");
-  dds::add_bus_options(app, bus);
+  dds::add_bus_options(app, bus, references ? "controller" : "plant");
+  o.topic_use.publish = {publishes, "BenchStatus"};
+  if (references) o.topic_use.subscribe = {"AttitudeReference"};
   app.add_option("--vehicle-id", o.vehicle_id,
                  "vehicle id of the DDS samples (the controller accepts references for this id "
                  "only)")
@@ -58,6 +60,7 @@ inline void add_dds_options(CLI::App& app, DdsOptions& o, dds::BusOptions& bus,
 inline void apply_bus_options(DdsOptions& o, const dds::BusOptions& bus) {
   o.domain = bus.domain_id;
   o.topic_prefix = bus.topic_prefix;
+  o.security = bus.security();
 }
 
 }  // namespace adrc::hil

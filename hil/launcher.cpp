@@ -43,6 +43,7 @@ std::vector<std::string> common_args(const LaunchConfig& c) {
   };
   option("--domain", c.dds_domain);
   option("--topic-prefix", c.dds_topic_prefix);
+  option("--dds-security", c.dds_security);
   option("--vehicle-id", c.vehicle_id);
   option("--telemetry-decimation", c.telemetry_decimation);
   return a;

@@ -35,6 +35,7 @@ struct LaunchConfig {
   bool dds = true;
   std::optional<int> dds_domain;
   std::optional<std::string> dds_topic_prefix;
+  std::optional<std::string> dds_security;  // DIR: the roles controller and plant from it
   std::optional<int> vehicle_id;
   std::optional<std::uint32_t> telemetry_decimation;
   double timeout_s = 0.0;  // for the plant to finish; 0: automatic from the duration and mode

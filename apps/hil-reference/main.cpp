@@ -68,7 +68,7 @@ int publish(const Options& o, adrc_msg_AttitudeReference reference) {
       return 2;
     }
   }
-  const dds::BusConfig config = o.bus.resolve();
+  const dds::BusConfig config = o.bus.resolve({.publish = {"AttitudeReference"}, .subscribe = {}});
   dds::Bus bus(config);
   auto writer = bus.writer<dds::AttitudeReference>();
   if (o.rate_hz <= 0.0) {
@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
   app.option_defaults()->always_capture_default();
   app.require_subcommand(1);
   app.fallthrough();
-  dds::add_bus_options(app, o.bus);
+  dds::add_bus_options(app, o.bus, "operator");
   app.add_option("--vehicle", o.vehicle_id, "vehicle id")->check(CLI::Range(0, 65535));
   bool once_flag = false;
   auto* once = app.add_flag("--once", once_flag,

@@ -48,6 +48,10 @@ int main(int argc, char** argv) {
   app.add_option("-d,--domain", c.dds_domain, "DDS domain id for both programs")
       ->check(CLI::Range(0, 230));
   app.add_option("--topic-prefix", c.dds_topic_prefix, "DDS topic prefix for both programs");
+  app.add_option("--dds-security", c.dds_security,
+                 "DDS Security on: both programs use the credentials in DIR (scripts/dds-security "
+                 "init), roles controller and plant")
+      ->type_name("DIR");
   app.add_option("--vehicle-id", c.vehicle_id, "DDS vehicle id for both programs")
       ->check(CLI::Range(0, 65535));
   app.add_option("--telemetry-decimation", c.telemetry_decimation,

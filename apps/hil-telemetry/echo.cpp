@@ -68,8 +68,9 @@ struct EchoSink : SinkBase {
 }  // namespace
 
 int run_echo(const EchoOptions& o) {
-  const dds::BusConfig config = o.common.bus.resolve();
-  Subscription sub(config, {o.telemetry, o.truth, o.status, o.reference}, vehicle_filter(o.common));
+  const TopicSelection topics{o.telemetry, o.truth, o.status, o.reference};
+  const dds::BusConfig config = o.common.bus.resolve(topic_use(topics));
+  Subscription sub(config, topics, vehicle_filter(o.common));
   std::fprintf(stderr, "hil-telemetry echo: %s (%s)\n", sub.topic_list().c_str(),
                dds::describe_bus(config).c_str());
   EchoSink sink;

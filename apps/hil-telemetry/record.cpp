@@ -99,11 +99,12 @@ class CsvWriter {
 }  // namespace
 
 int run_record(const RecordOptions& o) {
-  const dds::BusConfig config = o.common.bus.resolve();
+  const TopicSelection topics{.telemetry = true, .truth = true};
+  const dds::BusConfig config = o.common.bus.resolve(topic_use(topics));
   dds::JoinOptions join;
   join.tolerance_ns = static_cast<std::int64_t>(o.join_tolerance_ms * 1e6);
   join.hold_ns = static_cast<std::int64_t>(o.hold_ms * 1e6);
-  Subscription sub(config, {.telemetry = true, .truth = true}, vehicle_filter(o.common));
+  Subscription sub(config, topics, vehicle_filter(o.common));
   CsvWriter csv(o.file);
   RecordSink sink(join);
   std::fprintf(stderr, "hil-telemetry record: %s -> %s (%s)\n", sub.topic_list().c_str(),

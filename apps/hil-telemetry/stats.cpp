@@ -88,9 +88,9 @@ void print_summary(const StatsSink& sink) {
 }  // namespace
 
 int run_stats(const StatsOptions& o) {
-  const dds::BusConfig config = o.common.bus.resolve();
-  Subscription sub(config, {.telemetry = true, .truth = true, .status = true},
-                   vehicle_filter(o.common));
+  const TopicSelection topics{.telemetry = true, .truth = true, .status = true};
+  const dds::BusConfig config = o.common.bus.resolve(topic_use(topics));
+  Subscription sub(config, topics, vehicle_filter(o.common));
   std::fprintf(stderr, "hil-telemetry stats: %s (%s)\n", sub.topic_list().c_str(),
                dds::describe_bus(config).c_str());
   StatsSink sink;

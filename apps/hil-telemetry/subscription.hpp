@@ -21,6 +21,16 @@ struct TopicSelection {
   bool reference = false;
 };
 
+// What a subscription to `topics` reads, for the DDS Security permission check.
+inline dds::TopicUse topic_use(const TopicSelection& topics) {
+  dds::TopicUse use;
+  if (topics.telemetry) use.subscribe.push_back("Telemetry");
+  if (topics.truth) use.subscribe.push_back("PlantTruth");
+  if (topics.status) use.subscribe.push_back("BenchStatus");
+  if (topics.reference) use.subscribe.push_back("AttitudeReference");
+  return use;
+}
+
 // Reception context of one sample.
 struct Rx {
   const dds_sample_info_t& info;

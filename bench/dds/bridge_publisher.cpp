@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   double duration_s = 5.0;
   double wait_s = 20.0;
   adrc::dds::BusOptions bus;
-  adrc::dds::add_bus_options(app, bus);
+  adrc::dds::add_bus_options(app, bus, "controller");
   app.add_option("--rate", rate_hz, "records per second")->check(CLI::Range(1.0, 1e6));
   app.add_option("--duration", duration_s, "seconds")->check(CLI::PositiveNumber);
   app.add_option("--wait-timeout", wait_s, "seconds to wait for a Telemetry reader");
@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
     hil::DdsNode<hil::ControllerRecord>::Config cfg;
     cfg.options.domain = bus.domain_id;
     cfg.options.topic_prefix = bus.topic_prefix;
+    cfg.options.security = bus.security();
+    cfg.options.topic_use = {.publish = {"Telemetry", "BenchStatus"}, .subscribe = {}};
     cfg.options.queue_capacity = 1 << 16;
     cfg.start_ns = adrc::rt::monotonic_now_ns();
     hil::DdsNode<hil::ControllerRecord> node(cfg, nullptr, hil::ReferenceCommand{});

@@ -41,7 +41,10 @@ std::int64_t add_ns(timespec& ts, std::int64_t ns) {
 }
 
 int run(const Options& o) {
-  const dds::BusConfig config = o.bus.resolve();
+  dds::TopicUse use{.publish = {"Telemetry"}, .subscribe = {}};
+  if (o.truth) use.publish.push_back("PlantTruth");
+  if (o.status_hz > 0.0) use.publish.push_back("BenchStatus");
+  const dds::BusConfig config = o.bus.resolve(use);
   dds::Bus bus(config);
   auto tel_writer = bus.writer<dds::Telemetry>();
   std::optional<dds::Writer<dds::PlantTruth>> truth_writer;
@@ -112,7 +115,7 @@ int run(const Options& o) {
 int main(int argc, char** argv) {
   Options o;
   CLI::App app{"Publishes test Telemetry with a sample counter (adrc-hil DDS tests)"};
-  dds::add_bus_options(app, o.bus);
+  dds::add_bus_options(app, o.bus, "controller");
   app.add_option("--rate", o.rate_hz, "samples per second")->check(CLI::Range(0.1, 1e6));
   app.add_option("--count", o.count, "samples to publish (0: until --duration or SIGINT)");
   app.add_option("--duration", o.duration_s, "seconds to publish (if --count is 0)")
