@@ -5,6 +5,7 @@
 #   test_dds_alloc            no operator new in write/take                     dds;nosan
 #   test_dds_process          programs as processes (record, liveliness, ...)   dds;process
 #   test_dds_idl_only         a subscriber built only from the IDL              dds;process
+#   test_dds_security         DDS Security: roles, bad credentials, capture     dds;process
 # Every DDS test uses dds/config/cyclonedds-loopback.xml (set in dds_test_support.cpp) and its
 # own domain + topic prefix, so they run in parallel and on hosts without multicast on lo.
 
@@ -58,3 +59,25 @@ add_dependencies(test_dds_idl_only adrc-test-publisher)
 adrc_target_defaults(test_dds_idl_only)
 adrc_gtest(test_dds_idl_only LABELS dds process
            PROPERTIES FIXTURES_REQUIRED adrc_idl_only_subscriber)
+
+# DDS Security: the credentials are made once per build by a fixture (openssl takes seconds),
+# then every case of test_dds_security uses them (real participants and processes, host only).
+set(_security_dir ${CMAKE_CURRENT_BINARY_DIR}/security_credentials)
+add_test(NAME dds.security.credentials
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_test_credentials.sh
+                 ${PROJECT_SOURCE_DIR}/scripts/dds-security ${_security_dir})
+set_tests_properties(dds.security.credentials PROPERTIES
+                     LABELS "dds;process" FIXTURES_SETUP adrc_security_credentials TIMEOUT 120)
+add_executable(test_dds_security test_security.cpp)
+target_link_libraries(test_dds_security PRIVATE adrc_dds_test_support GTest::gtest_main)
+adrc_target_defaults(test_dds_security)
+adrc_gtest(test_dds_security LABELS dds process
+           PROPERTIES FIXTURES_REQUIRED adrc_security_credentials)
+add_dependencies(test_dds_security hil-telemetry hil-reference adrc-test-publisher
+                 adrc-bridge-publisher)
+target_compile_definitions(test_dds_security PRIVATE
+  ADRC_TEST_SECURITY_DIR="${_security_dir}"
+  ADRC_BRIDGE_PUBLISHER="$<TARGET_FILE:adrc-bridge-publisher>"
+  ADRC_TEST_PUBLISHER="$<TARGET_FILE:adrc-test-publisher>"
+  ADRC_HIL_TELEMETRY="$<TARGET_FILE:hil-telemetry>"
+  ADRC_HIL_REFERENCE="$<TARGET_FILE:hil-reference>")
