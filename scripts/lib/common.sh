@@ -9,7 +9,7 @@ ADRC_PACKAGES=(
   build-essential cmake pkg-config clang libclang-rt-14-dev
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  cyclonedds-dev cyclonedds-tools
+  cyclonedds-dev cyclonedds-tools openssl libssl-dev
   can-utils libsocketcan-dev iproute2 kmod user-mode-linux
   python3-matplotlib python3-numpy python3-can
   rt-tests

@@ -60,19 +60,23 @@ adrc_target_defaults(test_dds_idl_only)
 adrc_gtest(test_dds_idl_only LABELS dds process
            PROPERTIES FIXTURES_REQUIRED adrc_idl_only_subscriber)
 
-# DDS Security: the credentials are made once per build by a fixture (openssl takes seconds),
-# then every case of test_dds_security uses them (real participants and processes, host only).
+# DDS Security: the credentials are made once per build tree, at build time on the host
+# (openssl takes seconds here and minutes inside User-Mode Linux, where every exec is slow), and
+# remade when the scripts change; every case of test_dds_security(_vcan) uses them.
 set(_security_dir ${CMAKE_CURRENT_BINARY_DIR}/security_credentials)
-add_test(NAME dds.security.credentials
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_test_credentials.sh
-                 ${PROJECT_SOURCE_DIR}/scripts/dds-security ${_security_dir})
-set_tests_properties(dds.security.credentials PROPERTIES
-                     LABELS "dds;process" FIXTURES_SETUP adrc_security_credentials TIMEOUT 120)
+add_custom_command(
+  OUTPUT ${_security_dir}/stamp
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_test_credentials.sh
+          ${PROJECT_SOURCE_DIR}/scripts/dds-security ${_security_dir}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/make_test_credentials.sh
+          ${PROJECT_SOURCE_DIR}/scripts/dds-security
+  COMMENT "DDS Security test credentials (scripts/dds-security)" VERBATIM)
+add_custom_target(adrc_security_credentials DEPENDS ${_security_dir}/stamp)
 add_executable(test_dds_security test_security.cpp)
 target_link_libraries(test_dds_security PRIVATE adrc_dds_test_support GTest::gtest_main)
 adrc_target_defaults(test_dds_security)
-adrc_gtest(test_dds_security LABELS dds process
-           PROPERTIES FIXTURES_REQUIRED adrc_security_credentials)
+add_dependencies(test_dds_security adrc_security_credentials)
+adrc_gtest(test_dds_security LABELS dds process)
 add_dependencies(test_dds_security hil-telemetry hil-reference adrc-test-publisher
                  adrc-bridge-publisher)
 target_compile_definitions(test_dds_security PRIVATE
@@ -81,3 +85,16 @@ target_compile_definitions(test_dds_security PRIVATE
   ADRC_TEST_PUBLISHER="$<TARGET_FILE:adrc-test-publisher>"
   ADRC_HIL_TELEMETRY="$<TARGET_FILE:hil-telemetry>"
   ADRC_HIL_REFERENCE="$<TARGET_FILE:hil-reference>")
+
+# The same with the real bench on vcan (hil-run --dds-security): in the sandbox's vcan run.
+find_package(nlohmann_json 3.10 REQUIRED)
+add_executable(test_dds_security_vcan test_security_vcan.cpp)
+target_link_libraries(test_dds_security_vcan PRIVATE adrc_dds_test_support adrc_can_test_support
+                                                     nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_dds_security_vcan PRIVATE
+  ADRC_TEST_SECURITY_DIR="${_security_dir}" ADRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HIL_RUN_EXE="$<TARGET_FILE:hil-run>" HIL_REFERENCE_EXE="$<TARGET_FILE:hil-reference>")
+add_dependencies(test_dds_security_vcan hil-run hil-controller hil-plant hil-reference)
+adrc_target_defaults(test_dds_security_vcan)
+add_dependencies(test_dds_security_vcan adrc_security_credentials)
+adrc_gtest(test_dds_security_vcan LABELS vcan dds process PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # make_test_credentials.sh SCRIPT OUT: the DDS Security credentials of the security tests, made
-# once per build by the ctest fixture dds.security.credentials (openssl takes seconds):
+# at build time (tests/dds/CMakeLists.txt; OUT/stamp marks them complete):
 #   OUT/main      scripts/dds-security init --topic-prefix 't*' (the tests' prefixes are
 #                 t<pid>_<tag>), plus roles visitor (an operator, revoked) and expired (an
 #                 operator whose certificate ended in 2020)
@@ -45,4 +45,5 @@ openssl req -new -x509 -sha256 -key "$out/other/ca_key.pem" -out "$out/other/ca.
 grant_publish "$out/main/roles/observer/permissions.xml" >"$out/other/permissions.xml"
 openssl smime -sign -text -in "$out/other/permissions.xml" -out "$out/foreign/roles/observer/permissions.p7s" \
   -signer "$out/other/ca.pem" -inkey "$out/other/ca_key.pem"
+touch "$out/stamp"
 echo "test credentials in $out"
