@@ -432,6 +432,16 @@ bool grant_allows(std::string_view grant, int domain_id, std::string_view sectio
   return !def.empty() && trim(def[0]) == "ALLOW";
 }
 
+// Which role of scripts/dds-security may do it, for the message.
+std::string role_hint(std::string_view section, const std::string& type) {
+  if (section == "subscribe") return "every role of scripts/dds-security may read it";
+  if (type == "AttitudeReference") return "that is the operator's role";
+  if (type == "Telemetry") return "that is the controller's role";
+  if (type == "PlantTruth") return "that is the plant's role";
+  if (type == "BenchStatus") return "that is the controller's and the plant's role";
+  return "no role of scripts/dds-security may";
+}
+
 void check_permissions(const std::string& xml_signed, X509* cert, int domain_id,
                        std::string_view prefix, const TopicUse& use, const Security& s,
                        const SecurityFiles& f) {
@@ -492,12 +502,7 @@ void check_permissions(const std::string& xml_signed, X509* cert, int domain_id,
       const std::string topic = std::string(prefix) + "/" + type;
       if (!grant_allows(*grant, domain_id, section, topic)) {
         fail("role " + s.role + " may not " + std::string(section) + " " + topic + " in domain " +
-             std::to_string(domain_id) + " (" + f.permissions +
-             "); use a role that may, e.g. " +
-             (section == "publish" && type == "AttitudeReference" ? "operator" : "observer") +
-             (section == "publish" && type != "AttitudeReference"
-                  ? std::string(" (") + (type == "PlantTruth" ? "plant" : "controller") + ")"
-                  : std::string()));
+             std::to_string(domain_id) + " (" + f.permissions + "); " + role_hint(section, type));
       }
     }
   }

@@ -41,6 +41,19 @@ target_compile_definitions(test_dds_process PRIVATE
   ADRC_HIL_TELEMETRY="$<TARGET_FILE:hil-telemetry>"
   ADRC_HIL_REFERENCE="$<TARGET_FILE:hil-reference>")
 
+# DDS Security: the credentials are made once per build tree, at build time on the host
+# (openssl takes seconds here and minutes inside User-Mode Linux, where every exec is slow), and
+# remade when the scripts change; every case of test_dds_security(_vcan) uses them.
+set(_security_dir ${CMAKE_CURRENT_BINARY_DIR}/security_credentials)
+add_custom_command(
+  OUTPUT ${_security_dir}/stamp
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_test_credentials.sh
+          ${PROJECT_SOURCE_DIR}/scripts/dds-security ${_security_dir}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/make_test_credentials.sh
+          ${PROJECT_SOURCE_DIR}/scripts/dds-security
+  COMMENT "DDS Security test credentials (scripts/dds-security)" VERBATIM)
+add_custom_target(adrc_security_credentials DEPENDS ${_security_dir}/stamp)
+
 # The IDL-only subscriber is a separate CMake project: the fixture test configures and builds
 # it with nothing but Cyclone DDS and dds/idl, then test_dds_idl_only runs it.
 set(_idl_only_bin ${CMAKE_CURRENT_BINARY_DIR}/idl_only_subscriber)
@@ -54,24 +67,13 @@ add_executable(test_dds_idl_only test_idl_only_subscriber.cpp)
 target_link_libraries(test_dds_idl_only PRIVATE adrc_dds_test_support GTest::gtest_main)
 target_compile_definitions(test_dds_idl_only PRIVATE
   ADRC_TEST_PUBLISHER="$<TARGET_FILE:adrc-test-publisher>"
-  ADRC_IDL_ONLY_SUBSCRIBER="${_idl_only_bin}/telemetry_subscriber")
-add_dependencies(test_dds_idl_only adrc-test-publisher)
+  ADRC_IDL_ONLY_SUBSCRIBER="${_idl_only_bin}/telemetry_subscriber"
+  ADRC_TEST_SECURITY_DIR="${_security_dir}" ADRC_DDS_SECURE_CONFIG="${ADRC_DDS_SECURE_CONFIG}")
+add_dependencies(test_dds_idl_only adrc-test-publisher adrc_security_credentials)
 adrc_target_defaults(test_dds_idl_only)
 adrc_gtest(test_dds_idl_only LABELS dds process
            PROPERTIES FIXTURES_REQUIRED adrc_idl_only_subscriber)
 
-# DDS Security: the credentials are made once per build tree, at build time on the host
-# (openssl takes seconds here and minutes inside User-Mode Linux, where every exec is slow), and
-# remade when the scripts change; every case of test_dds_security(_vcan) uses them.
-set(_security_dir ${CMAKE_CURRENT_BINARY_DIR}/security_credentials)
-add_custom_command(
-  OUTPUT ${_security_dir}/stamp
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_test_credentials.sh
-          ${PROJECT_SOURCE_DIR}/scripts/dds-security ${_security_dir}
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/make_test_credentials.sh
-          ${PROJECT_SOURCE_DIR}/scripts/dds-security
-  COMMENT "DDS Security test credentials (scripts/dds-security)" VERBATIM)
-add_custom_target(adrc_security_credentials DEPENDS ${_security_dir}/stamp)
 add_executable(test_dds_security test_security.cpp)
 target_link_libraries(test_dds_security PRIVATE adrc_dds_test_support GTest::gtest_main)
 adrc_target_defaults(test_dds_security)
