@@ -228,12 +228,14 @@ std::string verified_document(const std::string& path, X509* permissions_ca,
     const int reason = ERR_GET_REASON(ERR_peek_last_error());
     std::string signer = "?";
     if (STACK_OF(X509)* signers = PKCS7_get0_signers(p7.get(), nullptr, 0)) {
-      if (sk_X509_num(signers) > 0) signer = name_text(X509_get_subject_name(sk_X509_value(signers, 0)));
+      if (sk_X509_num(signers) > 0)
+        signer = name_text(X509_get_subject_name(sk_X509_value(signers, 0)));
       sk_X509_free(signers);
     }
     if (reason == PKCS7_R_DIGEST_FAILURE || reason == PKCS7_R_SIGNATURE_FAILURE) {
-      fail(what + " " + path + " was changed after it was signed (its signature does not match "
-                               "its content): sign it again with the permissions CA");
+      fail(what + " " + path +
+           " was changed after it was signed (its signature does not match "
+           "its content): sign it again with the permissions CA");
     }
     if (reason == PKCS7_R_CERTIFICATE_VERIFY_ERROR || reason == PKCS7_R_NO_SIGNERS) {
       fail(what + " " + path + " is not signed by the permissions CA " + ca_path +
@@ -292,7 +294,8 @@ std::string trim(std::string_view s) {
   std::string t(s);
   // The entities the script writes.
   for (const auto& [from, to] : {std::pair{"&lt;", "<"}, {"&gt;", ">"}, {"&amp;", "&"}}) {
-    for (std::size_t p; (p = t.find(from)) != std::string::npos;) t.replace(p, std::strlen(from), to);
+    for (std::size_t p; (p = t.find(from)) != std::string::npos;)
+      t.replace(p, std::strlen(from), to);
   }
   return t;
 }
@@ -364,7 +367,8 @@ bool parse_xml_time(std::string_view text, std::time_t& out) {
   std::string_view rest = std::string_view(t).substr(static_cast<std::size_t>(consumed));
   if (!rest.empty() && rest.front() == '.') {  // fractions of a second
     rest.remove_prefix(1);
-    while (!rest.empty() && std::isdigit(static_cast<unsigned char>(rest.front()))) rest.remove_prefix(1);
+    while (!rest.empty() && std::isdigit(static_cast<unsigned char>(rest.front())))
+      rest.remove_prefix(1);
   }
   if (rest.empty() || rest == "Z") {
     out = v;

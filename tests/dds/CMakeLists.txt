@@ -83,6 +83,7 @@ add_dependencies(test_dds_security hil-telemetry hil-reference adrc-test-publish
                  adrc-bridge-publisher)
 target_compile_definitions(test_dds_security PRIVATE
   ADRC_TEST_SECURITY_DIR="${_security_dir}"
+  ADRC_DDS_SECURITY_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/dds-security"
   ADRC_BRIDGE_PUBLISHER="$<TARGET_FILE:adrc-bridge-publisher>"
   ADRC_TEST_PUBLISHER="$<TARGET_FILE:adrc-test-publisher>"
   ADRC_HIL_TELEMETRY="$<TARGET_FILE:hil-telemetry>"

@@ -9,6 +9,7 @@
 #   OUT/tampered  main, with the observer's permissions.p7s edited after signing to let it
 #                 publish AttitudeReference
 #   OUT/foreign   main, with the observer's permissions granting that, signed by another CA
+#   OUT/alien     main, with an operator certificate (same subject) issued by another CA
 set -euo pipefail
 script="$1" out="$2"
 rm -rf "$out"
@@ -45,5 +46,11 @@ openssl req -new -x509 -sha256 -key "$out/other/ca_key.pem" -out "$out/other/ca.
 grant_publish "$out/main/roles/observer/permissions.xml" >"$out/other/permissions.xml"
 openssl smime -sign -text -in "$out/other/permissions.xml" -out "$out/foreign/roles/observer/permissions.p7s" \
   -signer "$out/other/ca.pem" -inkey "$out/other/ca_key.pem"
+copy_public "$out/alien"
+a="$out/alien/roles/operator"
+openssl ecparam -name prime256v1 -genkey -noout -out "$a/key.pem" 2>/dev/null
+openssl req -new -key "$a/key.pem" -subj "/O=adrc-hil/OU=tests/CN=operator" -out "$out/other/op.csr" 2>/dev/null
+openssl x509 -req -in "$out/other/op.csr" -CA "$out/other/ca.pem" -CAkey "$out/other/ca_key.pem" \
+  -CAcreateserial -days 30 -out "$a/cert.pem" 2>/dev/null
 touch "$out/stamp"
 echo "test credentials in $out"

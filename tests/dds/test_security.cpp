@@ -4,8 +4,10 @@
 // path (hil::DdsNode: Telemetry out, AttitudeReference through the ReferenceGate into the
 // mailbox) without a CAN bus. Given the bench with security on,
 //   - every role may do what the table of docs/dds.md says and nothing else;
-//   - bad credentials (another CA, edited after signing, expired, revoked, missing, wrong role)
-//     are one line at start from each program, and Cyclone itself refuses them too;
+//   - bad credentials (permissions of another CA or edited after signing, a certificate expired,
+//     revoked, of another identity CA or of another role, a missing key, an unknown role, a role
+//     without the permission) are one line at start from each program, and Cyclone itself
+//     refuses them too;
 //   - the operator's reference is taken, and an observer reads the telemetry;
 //   - a participant without credentials neither discovers the bench nor gets a reference through;
 //   - an observer cannot get a reference accepted: refused at start, and its writer refused by
@@ -28,6 +30,7 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <regex>
 #include <thread>
@@ -47,6 +50,7 @@ const std::string kBench = ADRC_BRIDGE_PUBLISHER;
 const std::string kPublisher = ADRC_TEST_PUBLISHER;
 const std::string kTelemetry = ADRC_HIL_TELEMETRY;
 const std::string kReference = ADRC_HIL_REFERENCE;
+const std::string kScript = ADRC_DDS_SECURITY_SCRIPT;
 
 std::string cred(const std::string& name) {
   return kCredentials + "/" + name;
@@ -123,7 +127,8 @@ TEST(Security, EachRoleMayDoWhatTheTableSaysAndNothingElse) {
       const bool may = std::find(allowed.begin(), allowed.end(), type) != allowed.end();
       const dds::TopicUse pub{.publish = {type}, .subscribe = {}};
       if (may) {
-        EXPECT_NO_THROW(dds::check_security(s, bus.domain_id, bus.topic_prefix, pub)) << role << type;
+        EXPECT_NO_THROW(dds::check_security(s, bus.domain_id, bus.topic_prefix, pub))
+            << role << type;
       } else {
         try {
           dds::check_security(s, bus.domain_id, bus.topic_prefix, pub);
@@ -140,8 +145,9 @@ TEST(Security, EachRoleMayDoWhatTheTableSaysAndNothingElse) {
           << role << type;
     }
     // Another bench's prefix is not covered ('t*' only).
-    EXPECT_THROW(dds::check_security(s, bus.domain_id, "adrc", {.publish = {}, .subscribe = {"Telemetry"}}),
-                 dds::SecurityError);
+    EXPECT_THROW(
+        dds::check_security(s, bus.domain_id, "adrc", {.publish = {}, .subscribe = {"Telemetry"}}),
+        dds::SecurityError);
   }
 }
 
@@ -156,6 +162,60 @@ TEST(Security, TopicExpressionsMatchLikeFnmatch) {
   EXPECT_FALSE(dds::topic_matches("", "a"));
 }
 
+// The script's refusals need no openssl run: they come before any.
+TEST(Security, TheScriptNeverOverwritesAndNamesWhatIsWrong) {
+  const std::string main_dir = cred("main");
+  const auto stamp = fs::last_write_time(main_dir + "/roles/operator/cert.pem");
+  // init on credentials it made: nothing changed, exit 0.
+  RunResult r = run({kScript, "init", main_dir}, 30s);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("already holds credentials; nothing changed"), std::string::npos) << r.err;
+  EXPECT_EQ(fs::last_write_time(main_dir + "/roles/operator/cert.pem"), stamp);
+  // init into a folder with other content: refused.
+  const std::string other = temp_path("notcreds");
+  fs::create_directories(other);
+  { std::ofstream(other + "/notes.txt") << "mine\n"; }
+  r = run({kScript, "init", other}, 30s);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("not empty: not writing into it (--force"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(other + "/notes.txt"));
+  // an existing role, an unknown one, bad values, no command.
+  r = run({kScript, "add-role", main_dir, "operator"}, 30s);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("role 'operator' exists already"), std::string::npos) << r.err;
+  r = run({kScript, "revoke", main_dir, "nobody"}, 30s);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("no role 'nobody'"), std::string::npos) << r.err;
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{kScript, "init", other + "/x", "--domains", "5-300"},
+        {kScript, "init", other + "/x", "--topic-prefix", "bad prefix"},
+        {kScript, "add-role", main_dir, "Bad/Name"},
+        {kScript, "add-role", main_dir, "x", "--valid-from", "2020"},
+        {kScript, "frobnicate"},
+        {kScript}}) {
+    r = run(bad, 30s);
+    EXPECT_EQ(r.exit_code, 2) << bad.back() << ": " << r.err;
+    EXPECT_FALSE(r.err.empty());
+  }
+  EXPECT_FALSE(fs::exists(other + "/x"));
+  r = run({kScript, "--help"}, 30s);
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* cmd :
+       {"init DIR", "add-role DIR NAME", "revoke DIR NAME", "export DIR ROLE DEST"}) {
+    EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
+  }
+  // export: the role's files and the public ones, never the CA keys.
+  const std::string dest = temp_path("exported");
+  fs::remove_all(dest);
+  r = run({kScript, "export", main_dir, "observer", dest}, 30s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dest + "/roles/observer/key.pem"));
+  EXPECT_FALSE(fs::exists(dest + "/roles/operator"));
+  EXPECT_FALSE(fs::exists(dest + "/private"));
+  EXPECT_NO_THROW(dds::check_security({dest, "observer"}, 0, "t1",
+                                      {.publish = {}, .subscribe = {"Telemetry"}}));
+}
+
 // ---------------------------------------------------------------------------------------------
 struct BadCase {
   std::string dir;
@@ -163,6 +223,18 @@ struct BadCase {
   std::string expected;  // in the one line
   bool cyclone_refuses_participant;
 };
+
+// main, with the observer's certificate and key in the operator's folder.
+std::string swapped_certificate() {
+  const std::string dir = temp_path("swapped");
+  fs::remove_all(dir);
+  fs::copy(cred("main"), dir, fs::copy_options::recursive);
+  for (const char* f : {"cert.pem", "key.pem"}) {
+    fs::copy_file(dir + "/roles/observer/" + f, dir + "/roles/operator/" + f,
+                  fs::copy_options::overwrite_existing);
+  }
+  return dir;
+}
 
 std::string without_key() {
   const std::string dir = temp_path("nokey");
@@ -179,6 +251,8 @@ TEST(Security, BadCredentialsAreOneClearLineAtStartAndCycloneRefusesThemToo) {
       {cred("tampered"), "observer", "was changed after it was signed", true},
       {cred("main"), "expired", "expired on 2020-01-02 00:00:00 UTC", true},
       {cred("revoked"), "visitor", "is revoked", true},
+      {cred("alien"), "operator", "is not issued by the identity CA", true},
+      {swapped_certificate(), "operator", "have no grant for this certificate's subject", true},
       {without_key(), "operator", "key.pem is missing", false},
       {cred("main"), "nobody", "no role 'nobody'", false},
       {cred("main"), "observer", "role observer may not publish", false},  // hil-reference only
@@ -186,7 +260,8 @@ TEST(Security, BadCredentialsAreOneClearLineAtStartAndCycloneRefusesThemToo) {
   for (const BadCase& c : cases) {
     SCOPED_TRACE(c.dir + " " + c.role);
     std::vector<std::vector<std::string>> programs = {
-        cat(cat({kReference}, cat(bus_args(bus), sec_args(c.dir, c.role))), {"--wait", "1", "hold"}),
+        cat(cat({kReference}, cat(bus_args(bus), sec_args(c.dir, c.role))),
+            {"--wait", "1", "hold"}),
         cat(cat({kBench, "--duration", "1", "--references"}, bus_args(bus)),
             sec_args(c.dir, c.role))};
     if (c.expected.find("may not publish") == std::string::npos) {  // observers may read
@@ -216,17 +291,17 @@ TEST(Security, BadCredentialsAreOneClearLineAtStartAndCycloneRefusesThemToo) {
 TEST(Security, TheOperatorsReferenceIsTakenAndTheObserverReadsTheTelemetry) {
   const dds::BusConfig bus = test_bus("op");
   SecureBench bench(bus, 8.0);
-  const RunResult stats = run(cat(cat({kTelemetry, "stats", "--duration", "3", "--interval", "0",
-                                       "--timeout", "6"},
-                                      bus_args(bus)),
-                                  sec_args(cred("main"), "observer")),
-                              20s);
+  const RunResult stats =
+      run(cat(cat({kTelemetry, "stats", "--duration", "3", "--interval", "0", "--timeout", "6"},
+                  bus_args(bus)),
+              sec_args(cred("main"), "observer")),
+          20s);
   EXPECT_EQ(stats.exit_code, 0) << stats.err;
   EXPECT_NE(stats.out.find("summary topic=Telemetry"), std::string::npos) << stats.out;
-  const RunResult ref = run(cat(cat({kReference, "--wait", "10"}, bus_args(bus)),
-                                cat(sec_args(cred("main"), "operator"),
-                                    {"attitude", "--rpy-deg", "10", "0", "0"})),
-                            20s);
+  const RunResult ref =
+      run(cat(cat({kReference, "--wait", "10"}, bus_args(bus)),
+              cat(sec_args(cred("main"), "operator"), {"attitude", "--rpy-deg", "10", "0", "0"})),
+          20s);
   EXPECT_EQ(ref.exit_code, 0) << ref.err;
   const auto counts = bench.finish();
   EXPECT_EQ(counts.at("accepted"), 1);
@@ -262,15 +337,15 @@ TEST(Security, AParticipantWithoutCredentialsNeitherDiscoversTheBenchNorGetsARef
   const dds::BusConfig bus = test_bus("plain");
   SecureBench bench(bus, 8.0);
   // The same tools, without credentials.
-  Child blind(cat(cat({kReference, "--rate", "20", "--duration", "4", "--wait", "1"}, bus_args(bus)),
-                  {"attitude", "--rpy-deg", "10", "0", "0"}),
-              temp_path("blind.out"), temp_path("blind.err"));
+  Child blind(
+      cat(cat({kReference, "--rate", "20", "--duration", "4", "--wait", "1"}, bus_args(bus)),
+          {"attitude", "--rpy-deg", "10", "0", "0"}),
+      temp_path("blind.out"), temp_path("blind.err"));
   const RunResult once = run(cat(cat({kReference, "--wait", "3"}, bus_args(bus)), {"hold"}), 20s);
   EXPECT_EQ(once.exit_code, 1) << once.err;
   EXPECT_NE(once.err.find("no subscriber"), std::string::npos) << once.err;
-  const RunResult stats = run(cat({kTelemetry, "stats", "--timeout", "3", "--interval", "0"},
-                                  bus_args(bus)),
-                              20s);
+  const RunResult stats =
+      run(cat({kTelemetry, "stats", "--timeout", "3", "--interval", "0"}, bus_args(bus)), 20s);
   EXPECT_EQ(stats.exit_code, 1) << stats.err;
   EXPECT_NE(stats.err.find("no data"), std::string::npos) << stats.err;
   // Discovery itself: the bench's endpoints stay invisible to a plain participant (discovery is

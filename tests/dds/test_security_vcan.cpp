@@ -60,12 +60,24 @@ TEST_F(SecureHil, TheControllerTakesTheOperatorsReferenceAndNoOneElses) {
                                              "--topic-prefix", bus.topic_prefix};
   const std::string out = temp_path("sechil");
   fs::remove_all(out);
-  std::vector<std::string> run_argv = {HIL_RUN_EXE, ADRC_SOURCE_DIR "/scenarios/paper.yaml",
-                                       "--can", iface_, "--out", out, "--actuation", "torque",
-                                       "--dds-security", creds, "--telemetry-decimation", "5",
-                                       "--set", "rates.control_rate_hz=250",
-                                       "--set", "rates.imu_rate_hz=250",
-                                       "--set", "duration_s=45"};
+  std::vector<std::string> run_argv = {HIL_RUN_EXE,
+                                       ADRC_SOURCE_DIR "/scenarios/paper.yaml",
+                                       "--can",
+                                       iface_,
+                                       "--out",
+                                       out,
+                                       "--actuation",
+                                       "torque",
+                                       "--dds-security",
+                                       creds,
+                                       "--telemetry-decimation",
+                                       "5",
+                                       "--set",
+                                       "rates.control_rate_hz=250",
+                                       "--set",
+                                       "rates.imu_rate_hz=250",
+                                       "--set",
+                                       "duration_s=45"};
   run_argv.insert(run_argv.end(), bus_args.begin(), bus_args.end());
   Child run_child(run_argv, out + ".out", out + ".err");
 
@@ -86,7 +98,8 @@ TEST_F(SecureHil, TheControllerTakesTheOperatorsReferenceAndNoOneElses) {
       << "armed telemetry " << armed << ", truth " << truths << "\n"
       << read_file(out + ".err");
 
-  const auto reference = [&](const std::vector<std::string>& sec, const std::vector<std::string>& a) {
+  const auto reference = [&](const std::vector<std::string>& sec,
+                             const std::vector<std::string>& a) {
     std::vector<std::string> argv = {HIL_REFERENCE_EXE};
     argv.insert(argv.end(), bus_args.begin(), bus_args.end());
     argv.insert(argv.end(), sec.begin(), sec.end());
