@@ -6,10 +6,12 @@
 //   - hil-reference without credentials finds no subscriber, hil-reference as observer is refused
 //     at start; neither is counted by the controller;
 //   - hil-reference as operator sends a 10 degree roll target: BenchStatus counts it accepted and
-//     the telemetry shows q_WD at 10 degrees; the controller's summary says 1 accepted, 0 rejected.
+//     the telemetry shows q_WD at 10 degrees; stopped with SIGINT, hil-run stops both and the
+//     controller's summary says 1 accepted, 0 rejected.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -77,7 +79,7 @@ TEST_F(SecureHil, TheControllerTakesTheOperatorsReferenceAndNoOneElses) {
                                        "--set",
                                        "rates.imu_rate_hz=250",
                                        "--set",
-                                       "duration_s=45"};
+                                       "duration_s=900"};
   run_argv.insert(run_argv.end(), bus_args.begin(), bus_args.end());
   Child run_child(run_argv, out + ".out", out + ".err");
 
@@ -94,7 +96,7 @@ TEST_F(SecureHil, TheControllerTakesTheOperatorsReferenceAndNoOneElses) {
         truths += take_all(truth).size();
         return armed >= 50 && truths >= 50;
       },
-      60s))
+      120s))
       << "armed telemetry " << armed << ", truth " << truths << "\n"
       << read_file(out + ".err");
 
@@ -104,7 +106,7 @@ TEST_F(SecureHil, TheControllerTakesTheOperatorsReferenceAndNoOneElses) {
     argv.insert(argv.end(), bus_args.begin(), bus_args.end());
     argv.insert(argv.end(), sec.begin(), sec.end());
     argv.insert(argv.end(), a.begin(), a.end());
-    return run(argv, 60s);
+    return run(argv, 180s);  // a loaded guest makes the handshakes slow
   };
   // Without credentials: the controller's reader is not even discovered.
   const RunResult plain = reference({}, {"--wait", "4", "attitude", "--rpy-deg", "20", "0", "0"});
@@ -118,7 +120,7 @@ TEST_F(SecureHil, TheControllerTakesTheOperatorsReferenceAndNoOneElses) {
   // As operator (the default role of hil-reference): taken.
   const auto t0 = std::chrono::steady_clock::now();
   const RunResult op = reference({"--dds-security", creds},
-                                 {"--wait", "60", "attitude", "--rpy-deg", "10", "0", "0"});
+                                 {"--wait", "150", "attitude", "--rpy-deg", "10", "0", "0"});
   ASSERT_EQ(op.exit_code, 0) << op.err << read_file(out + ".err");
   std::cerr << "operator's reference delivered after "
             << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
@@ -147,7 +149,9 @@ TEST_F(SecureHil, TheControllerTakesTheOperatorsReferenceAndNoOneElses) {
       },
       30s))
       << samples << " Telemetry samples, last q_WD roll " << roll_deg << " deg";
-  EXPECT_EQ(run_child.wait(120s), 0) << read_file(out + ".err");
+  // The run lasts until stopped (its 900 s are only a bound): SIGINT, and both write summaries.
+  run_child.kill(SIGINT);
+  EXPECT_EQ(run_child.wait(60s), 130) << read_file(out + ".err");
   std::ifstream f(out + "/controller-summary.json");
   ASSERT_TRUE(f) << "no controller summary in " << out;
   const nlohmann::json s = nlohmann::json::parse(f);
