@@ -2,7 +2,7 @@
 #
 # One library target per folder; the dependency graph is one-way:
 #   control  <- plant  <- sim
-#   control, plant     <- sim <- apps
+#   control, plant     <- sim <- verdict <- campaign <- apps
 #   can, rt, dds       <- apps
 # Tests, benchmarks and fuzzers depend on everything; nothing depends on them.
 cmake_minimum_required(VERSION 3.22)
@@ -31,6 +31,8 @@ add_subdirectory(can)
 add_subdirectory(rt)
 add_subdirectory(dds)
 add_subdirectory(sim)
+add_subdirectory(verdict)
+add_subdirectory(campaign)
 add_subdirectory(hil)
 add_subdirectory(apps)
 add_subdirectory(tests)

@@ -24,3 +24,14 @@ imu:
 
 disturbances:
   - eq12: {}
+
+# After the turn (t >= 4 s) the hold meets the paper's thresholds (docs/results.md: 0.034 max
+# |q~_v| about z); during the turn the torque stays within its bound.
+expect:
+  - name: torque within its bound
+    metric: gamma_over_bar_max
+    max: 1.0
+    claim: "|Gamma_i| <= Gamma_bar_i at every sample, eq (11)"
+  - {name: attitude error after the turn, metric: q_err_v.max, max: 0.05}
+  - {name: rate error, metric: w_e_rad_s.rms, max: 0.05}
+  - {name: disturbance estimation error within 5 %, metric: xi_err_max_over_xi_max, max: 0.05}

@@ -19,3 +19,14 @@ disturbances:
       hook_B_m: [0.01, 0.0, -0.03]
       initial_direction_W: [0.29552, 0.0, -0.95534]   # 0.3 rad from the vertical, in x-z
       damping_1_s: 0.05
+
+# The 1 Hz swing is beyond the paper's observer (docs/results.md: max |q~_v| 0.10 about y, RMS
+# |w_e| 0.55 rad/s): what it must keep, with a margin of about 1.5x.
+expect:
+  - name: torque within its bound
+    metric: gamma_over_bar_max
+    max: 1.0
+    claim: "|Gamma_i| <= Gamma_bar_i at every sample, eq (11)"
+  - {name: attitude error with the swinging load, metric: q_err_v.max, max: 0.15}
+  - {name: rate error, metric: w_e_rad_s.rms, max: 0.8}
+  - {name: estimation error within 15 %, metric: xi_err_max_over_xi_max, max: 0.15}

@@ -21,3 +21,14 @@ disturbances:
       inertia_B_kgm2: [1.0e-7, 1.0e-7, 1.0e-7]   # a 2 cm cube, about its own CoG
       attach_s: 10
       release_s: 20
+
+# The pick-up and the drop are steps the paper's slow observer lags (docs/results.md: max |q~_v|
+# 0.079 about y, 17 % peak estimation error): bounded, with a margin of about 1.3x.
+expect:
+  - name: torque within its bound
+    metric: gamma_over_bar_max
+    max: 1.0
+    claim: "|Gamma_i| <= Gamma_bar_i at every sample, eq (11)"
+  - {name: attitude error through pick-up and drop, metric: q_err_v.max, max: 0.1}
+  - {name: rate error, metric: w_e_rad_s.rms, max: 0.2}
+  - {name: estimation error within 25 %, metric: xi_err_max_over_xi_max, max: 0.25}

@@ -16,3 +16,14 @@ disturbances:
   - eq12: {}
   - cog_offset:
       r_c_B_m: [-0.004, 0.003, 0.0]
+
+# The constant CoG torque is in the ESO's model: the paper's thresholds still hold
+# (docs/results.md: 0.019 / 0.029 / 0.033 max |q~_v|, 2.3 % estimation error).
+expect:
+  - name: torque within its bound
+    metric: gamma_over_bar_max
+    max: 1.0
+    claim: "|Gamma_i| <= Gamma_bar_i at every sample, eq (11)"
+  - {name: disturbance estimation error within 5 %, metric: xi_err_max_over_xi_max, max: 0.05}
+  - {name: attitude error, metric: q_err_v.max, max: 0.05}
+  - {name: rate error, metric: w_e_rad_s.rms, max: 0.05}

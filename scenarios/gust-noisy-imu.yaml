@@ -21,3 +21,14 @@ disturbances:
       std_Nm: [3.0e-4, 3.0e-4, 1.5e-4]
       cutoff_hz: 2.0
       sample_period_s: 1.0e-3
+
+# With w_o = 60 rad/s (docs/results.md): max |q~_v| 0.021, RMS |w_e| 0.18 rad/s, 8.2 % estimation
+# error; the bounds keep a margin of about 1.6x over this seed.
+expect:
+  - name: torque within its bound
+    metric: gamma_over_bar_max
+    max: 1.0
+    claim: "|Gamma_i| <= Gamma_bar_i at every sample, eq (11)"
+  - {name: attitude error in the gust, metric: q_err_v.max, max: 0.05}
+  - {name: rate error, metric: w_e_rad_s.rms, max: 0.3}
+  - {name: estimation error within 15 %, metric: xi_err_max_over_xi_max, max: 0.15}

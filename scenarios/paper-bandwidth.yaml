@@ -56,3 +56,17 @@ imu:
 
 disturbances:
   - eq12: {scale: 1.0}    # eq (12)
+
+# Its claims (docs/results.md, "ESO tunings"): at least 10x better than paper.yaml in RMS |q~_v|
+# (0.0289 there), and the estimation and attitude errors a decade below the paper's thresholds.
+expect:
+  - name: torque within its bound
+    metric: gamma_over_bar_max
+    max: 1.0
+    claim: "|Gamma_i| <= Gamma_bar_i at every sample, eq (11)"
+  - name: 10x better than the paper's gains
+    metric: q_err_v.norm_rms
+    max: 2.89e-3
+    claim: "RMS |q~_v| at most a tenth of paper.yaml's 0.0289"
+  - {name: attitude error, metric: q_err_v.max, max: 2.0e-3}
+  - {name: disturbance estimation error within 0.5 %, metric: xi_err_max_over_xi_max, max: 5.0e-3}

@@ -18,3 +18,16 @@ imu:
 
 disturbances:
   - eq12: {}
+
+# The paper's thresholds hold through the ESCs too (docs/results.md, "The other scenarios").
+expect:
+  - name: torque within its bound
+    metric: gamma_over_bar_max
+    max: 1.0
+    claim: "|Gamma_i| <= Gamma_bar_i at every sample, eq (11)"
+  - {name: disturbance estimation error within 5 %, metric: xi_err_max_over_xi_max, max: 0.05}
+  - {name: attitude error, metric: q_err_v.max, max: 0.05}
+  - {name: rate error, metric: w_e_rad_s.rms, max: 0.05}
+  - {name: no failsafe, metric: failsafes, max: 0}
+  - {name: no lost sample, metric: lost_samples, max: 0}
+  - {name: no heap allocation in the RT loops, metric: rt_allocations, max: 0}

@@ -55,3 +55,29 @@ imu:
 
 disturbances:
   - eq12: {scale: 1.0}    # eq (12)
+
+# The paper's claims on Section 5 (docs/results.md), after the settling time; tests/sim and
+# tests/apps/hil-run check the same thresholds. hil-sim and hil-run judge every run by them
+# (docs/scenarios.md, "expect"); the bus counters apply to runs on a CAN bus only.
+expect:
+  - name: torque within its bound
+    metric: gamma_over_bar_max
+    max: 1.0
+    claim: "|Gamma_i| <= Gamma_bar_i at every sample, eq (11)"
+  - name: disturbance estimation error within 5 %
+    metric: xi_err_max_over_xi_max
+    max: 0.05
+    claim: "max |xi_hat_i - xi_i| <= 5 % of max |xi_i| (eq 8)"
+  - name: attitude error
+    metric: q_err_v.max
+    max: 0.05
+    claim: "max |q~_v,i| <= 0.05 (eq 3)"
+  - name: rate error
+    metric: w_e_rad_s.rms
+    max: 0.05
+    claim: "RMS |w_e,i| <= 0.05 rad/s (eq 5)"
+  - {name: no failsafe, metric: failsafes, max: 0}
+  - {name: no lost sample, metric: lost_samples, max: 0}
+  - {name: no rejected frame, metric: rejected_frames, max: 0}
+  - {name: no heap allocation in the RT loops, metric: rt_allocations, max: 0}
+  - {name: no dropped log record, metric: records_dropped, max: 0}

@@ -3,6 +3,7 @@
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 add_library(sim STATIC
+  criteria.cpp
   log_row.cpp
   metrics.cpp
   scenario.cpp

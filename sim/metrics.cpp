@@ -52,6 +52,23 @@ AxisFigures MetricsAccumulator::Axis::figures(std::uint64_t n) const noexcept {
   return f;
 }
 
+void MetricsAccumulator::Window::add(const MetricsSample& s) noexcept {
+  q_err_v.add(s.q_DB_v);
+  w_e.add(s.w_e_B_rad_s);
+  xi_err.add(s.xi_hat_B_Nm - s.xi_B_Nm);
+  keep_max(xi_max, s.xi_B_Nm.cwiseAbs());
+}
+
+WindowFigures MetricsAccumulator::Window::figures(std::uint64_t n) const noexcept {
+  WindowFigures f;
+  f.q_err_v = q_err_v.figures(n);
+  f.w_e_rad_s = w_e.figures(n);
+  f.xi_err_Nm = xi_err.figures(n);
+  f.xi_max_Nm = xi_max;
+  f.xi_err_max_over_xi_max = f.xi_err_Nm.max_abs.cwiseQuotient(xi_max);
+  return f;
+}
+
 MetricsAccumulator::MetricsAccumulator(const Vec3& gamma_bar_Nm, double settle_time_s)
     : gamma_bar_Nm_(gamma_bar_Nm), settle_time_s_(settle_time_s) {
   for (int i = 0; i < 3; ++i) {
@@ -72,13 +89,11 @@ void MetricsAccumulator::add(const MetricsSample& s) noexcept {
   ++samples_;
   const Vec3 ratio = s.gamma_B_Nm.cwiseAbs().cwiseQuotient(gamma_bar_Nm_);
   keep_max(gamma_ratio_max_, ratio);
+  run_window_.add(s);
   if (!(s.t_s >= settle_time_s_)) return;
   ++settled_;
   keep_max(gamma_ratio_max_settled_, ratio);
-  q_err_v_.add(s.q_DB_v);
-  w_e_.add(s.w_e_B_rad_s);
-  xi_err_.add(s.xi_hat_B_Nm - s.xi_B_Nm);
-  keep_max(xi_max_, s.xi_B_Nm.cwiseAbs());
+  settled_window_.add(s);
 }
 
 Metrics MetricsAccumulator::result() const noexcept {
@@ -89,11 +104,13 @@ Metrics MetricsAccumulator::result() const noexcept {
   m.samples_after_settle = settled_;
   m.gamma_over_bar_max = gamma_ratio_max_;
   m.gamma_over_bar_max_settled = gamma_ratio_max_settled_;
-  m.q_err_v = q_err_v_.figures(settled_);
-  m.w_e_rad_s = w_e_.figures(settled_);
-  m.xi_err_Nm = xi_err_.figures(settled_);
-  m.xi_max_Nm = xi_max_;
-  m.xi_err_max_over_xi_max = m.xi_err_Nm.max_abs.cwiseQuotient(xi_max_);
+  const WindowFigures settled = settled_window_.figures(settled_);
+  m.q_err_v = settled.q_err_v;
+  m.w_e_rad_s = settled.w_e_rad_s;
+  m.xi_err_Nm = settled.xi_err_Nm;
+  m.xi_max_Nm = settled.xi_max_Nm;
+  m.xi_err_max_over_xi_max = settled.xi_err_max_over_xi_max;
+  m.whole_run = run_window_.figures(samples_);
   return m;
 }
 
@@ -110,6 +127,13 @@ nlohmann::ordered_json metrics_json(const Metrics& m) {
   j["xi_err_Nm"] = figures(m.xi_err_Nm);
   j["xi_max_Nm"] = vec(m.xi_max_Nm);
   j["xi_err_max_over_xi_max"] = vec(m.xi_err_max_over_xi_max);
+  nlohmann::ordered_json w;
+  w["q_err_v"] = figures(m.whole_run.q_err_v);
+  w["w_e_rad_s"] = figures(m.whole_run.w_e_rad_s);
+  w["xi_err_Nm"] = figures(m.whole_run.xi_err_Nm);
+  w["xi_max_Nm"] = vec(m.whole_run.xi_max_Nm);
+  w["xi_err_max_over_xi_max"] = vec(m.whole_run.xi_err_max_over_xi_max);
+  j["whole_run"] = w;
   return j;
 }
 

@@ -1,7 +1,8 @@
 // Run metrics, the figures the paper's claims are checked against (docs/results.md):
 //   max |Gamma_i| / Gamma_bar_i (over the whole run, and after the settling time);
 //   after the settling time: RMS and max of |q~_v,i| and |w_e,i|, of the norms |q~_v| and |w_e|,
-//   and of the disturbance-estimation error |xi_hat_i - xi_i|, with max |xi_i| for scale.
+//   and of the disturbance-estimation error |xi_hat_i - xi_i|, with max |xi_i| for scale;
+//   the same figures over the whole run (`whole_run`), for criteria with `over: run`.
 // A small accumulator fed one sample at a time, so that the HIL processes can feed it from their
 // own logs. A non-finite sample makes the affected figures NaN (a diverged run is not hidden).
 #pragma once
@@ -32,6 +33,15 @@ struct AxisFigures {
   double norm_rms = 0.0;
 };
 
+// The error figures over one window of samples (after the settling time, or the whole run).
+struct WindowFigures {
+  AxisFigures q_err_v;                         // |q~_v|  [1]
+  AxisFigures w_e_rad_s;                       // |w_e|   [rad/s]
+  AxisFigures xi_err_Nm;                       // |xi_hat - xi| [N m]
+  Vec3 xi_max_Nm = Vec3::Zero();               // max |xi_i| [N m]
+  Vec3 xi_err_max_over_xi_max = Vec3::Zero();  // xi_err max / xi max, per axis
+};
+
 struct Metrics {
   Vec3 gamma_bar_Nm = Vec3::Zero();
   double settle_time_s = 0.0;
@@ -45,6 +55,7 @@ struct Metrics {
   AxisFigures xi_err_Nm;                       // |xi_hat - xi| [N m]
   Vec3 xi_max_Nm = Vec3::Zero();               // max |xi_i| [N m]
   Vec3 xi_err_max_over_xi_max = Vec3::Zero();  // xi_err max / xi max, per axis
+  WindowFigures whole_run;                     // the same over every sample
 };
 
 class MetricsAccumulator {
@@ -73,10 +84,16 @@ class MetricsAccumulator {
   std::uint64_t settled_ = 0;
   Vec3 gamma_ratio_max_ = Vec3::Zero();
   Vec3 gamma_ratio_max_settled_ = Vec3::Zero();
-  Vec3 xi_max_ = Vec3::Zero();
-  Axis q_err_v_;
-  Axis w_e_;
-  Axis xi_err_;
+  struct Window {
+    Axis q_err_v;
+    Axis w_e;
+    Axis xi_err;
+    Vec3 xi_max = Vec3::Zero();
+    void add(const MetricsSample& s) noexcept;
+    WindowFigures figures(std::uint64_t n) const noexcept;
+  };
+  Window settled_window_;
+  Window run_window_;
 };
 
 // The metrics as JSON, keys in a fixed order (numbers in SI, NaN as null). Not RT-safe.

@@ -340,6 +340,7 @@ Parsed read_document(YamlSource& src, const YAML::Node& root) {
     s.plant.disturbances.push_back(
         read_disturbance(src, entries[i], "disturbances[" + std::to_string(i) + "]", s.seed, i));
   }
+  s.expect = read_criteria(doc);
   doc.finish();
   return p;
 }

@@ -17,6 +17,7 @@
 
 #include "control/attitude_controller.hpp"
 #include "plant/plant_config.hpp"
+#include "sim/criteria.hpp"
 #include "sim/yaml_reader.hpp"
 
 namespace adrc::sim {
@@ -39,6 +40,8 @@ struct ScenarioConfig {
   control::AttitudeControllerParams controller;
   // The plant's part; integrator_step_s and the IMU rates come from `rates`.
   plant::PlantConfig plant;
+  // Its pass/fail criteria (`expect:`, sim/criteria.hpp), in file order.
+  std::vector<Criterion> expect;
   // The scenario as YAML after --set overrides (what a run directory keeps next to its log).
   std::string effective_yaml;
 

@@ -67,15 +67,36 @@ MetricsAccumulator make_metrics(const ScenarioConfig& scenario) {
   return MetricsAccumulator(scenario.controller.law.gamma_bar_Nm, scenario.settle_time_s);
 }
 
-RunResult run(const ScenarioConfig& scenario, CsvLogWriter* log) {
-  const auto start = std::chrono::steady_clock::now();
+RunResult run(const ScenarioConfig& scenario, CsvLogWriter* log, const ProgressFn& progress,
+              double progress_period_s) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
   Simulation sim(scenario);
   MetricsAccumulator metrics = make_metrics(sim.scenario());
+  RunProgress p;
+  p.total_steps = sim.num_steps();
+  p.total_s = static_cast<double>(p.total_steps) * sim.scenario().control_period_s();
+  const auto report = [&] {
+    p.steps = sim.steps_done();
+    p.simulated_s = static_cast<double>(p.steps) * sim.scenario().control_period_s();
+    p.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+    progress(p);
+  };
+  auto next_report = start + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(progress_period_s));
   while (!sim.done()) {
     const LogRow& row = sim.step();
     metrics.add(metrics_sample(row));
+    if (row.status != 0) ++p.faults;
     if (log != nullptr) log->write(row);
+    // The clock is read every 1024 steps only (a few microseconds of simulated work each).
+    if (progress && (sim.steps_done() & 1023u) == 0 && Clock::now() >= next_report) {
+      report();
+      next_report += std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(progress_period_s));
+    }
   }
+  if (progress) report();
   RunResult r;
   r.metrics = metrics.result();
   r.steps = sim.steps_done();

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 
 #include "control/attitude_controller.hpp"
@@ -60,8 +61,21 @@ struct RunResult {
   double wall_time_s = 0.0;  // not part of any output file (it is not deterministic)
 };
 
-// Runs the whole scenario; every row goes to `log` if given. Not RT-safe.
-RunResult run(const ScenarioConfig& scenario, CsvLogWriter* log = nullptr);
+// How far a run is, for a progress line.
+struct RunProgress {
+  std::uint64_t steps = 0;
+  std::uint64_t total_steps = 0;
+  double simulated_s = 0.0;
+  double total_s = 0.0;
+  double wall_time_s = 0.0;
+  std::uint64_t faults = 0;  // controller steps whose status was not ok (control::StepStatus)
+};
+using ProgressFn = std::function<void(const RunProgress&)>;
+
+// Runs the whole scenario; every row goes to `log` if given; `progress` (if set) is called about
+// every `progress_period_s` of wall time and once at the end. Not RT-safe.
+RunResult run(const ScenarioConfig& scenario, CsvLogWriter* log = nullptr,
+              const ProgressFn& progress = {}, double progress_period_s = 1.0);
 
 // metrics.json: the scenario (name, source, seed, durations, rates, actuation) and the metrics,
 // in a fixed key order. Not RT-safe.

@@ -31,10 +31,15 @@ std::string quoted(const std::string& s) {
   return "'" + s + "'";
 }
 
+// A short run (shorter than the ESO's start) fails the scenario's claims: the tests about files
+// and bytes drop them (`--set expect=[]`); those about verdicts keep them.
 std::string hil_sim(const std::string& scenario, const std::filesystem::path& out,
                     const std::string& extra = "") {
-  return kHilSim + " " + quoted(scenario) + " --out " + quoted(out.string()) + " " + extra;
+  return kHilSim + " " + quoted(scenario) + " --out " + quoted(out.string()) + " --no-report " +
+         extra;
 }
+
+const std::string kNoClaims = " --set 'expect=[]'";
 
 TEST(HilSimProcess, HelpNamesTheArgumentsAndExitsZero) {
   const ProcessResult r = run(kHilSim + " --help");
@@ -82,7 +87,7 @@ TEST(HilSimProcess, UnwritableOutputDirectoryExitsOne) {
 TEST(HilSimProcess, ARunWritesTheLogTheMetricsAndTheScenario) {
   const test::ScratchDir dir("proc-run");
   const ProcessResult r = run(hil_sim(test::scenario_file("paper"), dir / "run",
-                                      "--set duration_s=0.5 --set settle_time_s=0.1"));
+                                      "--set duration_s=0.5 --set settle_time_s=0.1" + kNoClaims));
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("500 steps at 1000 Hz"));
   EXPECT_THAT(r.out, HasSubstr("real-time factor"));
@@ -109,7 +114,7 @@ TEST(HilSimProcess, TwoProcessesWriteTheSameBytes) {
   for (const char* name : {"paper", "gust-noisy-imu"}) {
     for (const char* run_dir : {"a", "b"}) {
       ASSERT_EQ(run(hil_sim(test::scenario_file(name), dir / name / run_dir,
-                            "--quiet --set duration_s=1 --set settle_time_s=0.5"))
+                            "--quiet --set duration_s=1 --set settle_time_s=0.5" + kNoClaims))
                     .status,
                 0);
     }
@@ -124,7 +129,7 @@ TEST(PlotRunProcess, WritesThePapersFiguresAsPngs) {
   // Given a short run of the paper's scenario
   const test::ScratchDir dir("proc-plot");
   ASSERT_EQ(run(hil_sim(test::scenario_file("paper"), dir.path(),
-                        "--quiet --set duration_s=1 --set settle_time_s=0.5"))
+                        "--quiet --set duration_s=1 --set settle_time_s=0.5" + kNoClaims))
                 .status,
             0);
   // When plot_run.py plots it
@@ -150,6 +155,88 @@ TEST(PlotRunProcess, WritesThePapersFiguresAsPngs) {
       run(std::string(ADRC_PYTHON) + " " + quoted(script) + " " + quoted(empty.path().string()));
   EXPECT_EQ(e.status, 2);
   EXPECT_THAT(e.out, HasSubstr("log.csv not found"));
+}
+
+}  // namespace
+}  // namespace adrc::sim
+
+namespace adrc::sim {
+namespace {
+
+std::string check_junit(const std::filesystem::path& file) {
+  const std::string script = (test::source_dir() / "tests" / "verdict" / "check_junit.py").string();
+  const ProcessResult r = adrc::test::run_process(std::string(ADRC_PYTHON) + " " + quoted(script) +
+                                                  " " + quoted(file.string()));
+  EXPECT_EQ(r.status, 0) << r.out;
+  return r.out;
+}
+
+TEST(HilSimVerdict, ThePapersRunPassesItsClaimsAndSaysSoEverywhere) {
+  // Given the paper's scenario as shipped, when hil-sim runs it
+  const test::ScratchDir dir("verdict-pass");
+  const ProcessResult r = run(hil_sim(test::scenario_file("paper"), dir / "run"));
+  // Then it exits 0 and prints the verdict table
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("criterion"));
+  EXPECT_THAT(r.out, HasSubstr("attitude error"));
+  EXPECT_THAT(r.out, HasSubstr("0.03305 (z)"));
+  EXPECT_THAT(r.out, HasSubstr("verdict: pass (5 passed, 0 failed, 5 not applicable)"));
+  // metrics.json has the verdict, junit.xml one case per criterion (the bus ones skipped)
+  const auto j = nlohmann::json::parse(test::read_file(dir / "run" / "metrics.json"));
+  EXPECT_EQ(j["verdict"]["status"], "pass");
+  EXPECT_EQ(j["verdict"]["criteria"].size(), 10u);
+  const std::string cases = check_junit(dir / "run" / "junit.xml");
+  EXPECT_THAT(cases, HasSubstr("tests=10 failures=0 errors=0 skipped=5"));
+  EXPECT_THAT(cases, HasSubstr("skipped: no failsafe: not applicable: an offline run has no bus"));
+}
+
+TEST(HilSimVerdict, AFailedCriterionExitsThreeWithValueAndThresholdInJunit) {
+  const test::ScratchDir dir("verdict-fail");
+  const ProcessResult r =
+      run(hil_sim(test::scenario_file("paper"), dir / "run", "--set 'expect[2].max=0.02'"));
+  EXPECT_EQ(r.status, 3) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("FAIL"));
+  EXPECT_THAT(r.out, HasSubstr("verdict: fail (4 passed, 1 failed, 5 not applicable)"));
+  const auto j = nlohmann::json::parse(test::read_file(dir / "run" / "metrics.json"));
+  EXPECT_EQ(j["verdict"]["status"], "fail");
+  EXPECT_EQ(j["verdict"]["criteria"][3]["outcome"], "fail");
+  EXPECT_EQ(j["verdict"]["criteria"][3]["value_axis"], "z");
+  EXPECT_THAT(check_junit(dir / "run" / "junit.xml"),
+              HasSubstr("failure: attitude error: q_err_v.max = 0.0330537 (z) > max 0.02"));
+  // The log and the scenario are still written: the run did complete.
+  EXPECT_TRUE(std::filesystem::exists(dir / "run" / "log.csv"));
+}
+
+TEST(HilSimVerdict, ARunThatFailsLeavesAnErrorNotAStaleResult) {
+  // Given the results of an earlier, passing run in the folder
+  const test::ScratchDir dir("verdict-error");
+  ASSERT_EQ(run(hil_sim(test::scenario_file("paper"), dir.path(),
+                        "--quiet --set duration_s=0.2 --set settle_time_s=0" + kNoClaims))
+                .status,
+            0);
+  test::write_file(dir / "report.html", "<html>old</html>");
+  // When the next run cannot write its log (log.csv is a directory now)
+  std::filesystem::remove(dir / "log.csv");
+  std::filesystem::create_directories(dir / "log.csv");
+  const ProcessResult r = run(hil_sim(test::scenario_file("paper"), dir.path(), "--quiet"));
+  // Then it fails with status 1, no metrics.json or report.html survive, junit.xml is an error
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("hil-sim: error:"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "metrics.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "report.html"));
+  EXPECT_THAT(check_junit(dir / "junit.xml"), HasSubstr("tests=1 failures=0 errors=1"));
+}
+
+TEST(HilSimVerdict, BadCriteriaAreRejectedBeforeTheRunWithExitTwo) {
+  const test::ScratchDir dir("verdict-bad");
+  const std::string file = (dir / "bad.yaml").string();
+  test::write_file(file, "name: bad\nduration_s: 2\nexpect:\n  - {metric: q_err_v.max, axis: w, "
+                         "max: 0.1}\n  - {metric: nothing, max: 1}\n");
+  const ProcessResult r = run(hil_sim(file, dir / "out"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.out, "hil-sim: error: " + file + ":4: expect[0].axis: 'w' is not one of: x, y, z, "
+                                               "all\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 
 }  // namespace

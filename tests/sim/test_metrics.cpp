@@ -142,7 +142,8 @@ TEST(Metrics, JsonHasAFixedKeyOrder) {
   EXPECT_THAT(keys, ::testing::ElementsAre("samples", "settle_time_s", "samples_after_settle",
                                            "gamma_bar_Nm", "gamma_over_bar_max",
                                            "gamma_over_bar_max_settled", "q_err_v", "w_e_rad_s",
-                                           "xi_err_Nm", "xi_max_Nm", "xi_err_max_over_xi_max"));
+                                           "xi_err_Nm", "xi_max_Nm", "xi_err_max_over_xi_max",
+                                           "whole_run"));
   EXPECT_EQ(j["q_err_v"].dump(),
             R"({"max":[0.0,0.0,0.0],"rms":[0.0,0.0,0.0],"norm_max":0.0,"norm_rms":0.0})");
 }

@@ -90,6 +90,7 @@ TEST(Scenario, BandwidthFileDiffersFromThePaperOnlyInTheEso) {
     }
     const auto eso = y.find("  eso:");
     y.erase(eso, y.find("  reference:") - eso);
+    y.erase(y.find("expect:"));  // each file's own claims
     return y;
   };
   EXPECT_EQ(strip(a.effective_yaml), strip(b.effective_yaml));
