@@ -13,6 +13,7 @@ ADRC_PACKAGES=(
   can-utils libsocketcan-dev iproute2 kmod user-mode-linux
   python3-matplotlib python3-numpy python3-can
   rt-tests
+  parallel chromium
 )
 
 log() { printf '\033[1m[adrc]\033[0m %s\n' "$*" >&2; }
