@@ -141,6 +141,13 @@ class Plotter:
         self.save(fig, "fig10_attitude_error.png")
 
 
+def run_title(metrics, run_dir):
+    """The figures' subtitle: the scenario and its file's name, never a path of this machine."""
+    kind = "bus run (hil-run)" if "hil" in metrics else "offline run (hil-sim)"
+    source = os.path.basename(metrics.get("source", "")) or os.path.basename(os.path.abspath(run_dir))
+    return f"scenario {metrics.get('scenario', '?')} ({source}), {kind}"
+
+
 def main(argv):
     parser = argparse.ArgumentParser(
         description="Plots a hil-sim run (DIR/log.csv, DIR/metrics.json) as the paper's Figs. 4-10.")
@@ -166,7 +173,7 @@ def main(argv):
         return 2
     out_dir = args.out or args.dir
     os.makedirs(out_dir, exist_ok=True)
-    title = f"scenario {metrics.get('scenario', '?')} ({metrics.get('source', log_path)})"
+    title = run_title(metrics, args.dir)
     plotter = Plotter(log, units, metrics, out_dir, args.dpi, title)
     plotter.all()
     for path in plotter.written:
