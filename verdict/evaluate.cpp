@@ -250,6 +250,80 @@ Json verdict_json(const Verdict& v) {
   return j;
 }
 
+namespace {
+
+std::string value_text(const CriterionResult& r) {
+  if (!r.value) return "-";
+  char buf[48];
+  const bool integral = std::abs(*r.value) < 1e15 && *r.value == std::floor(*r.value);
+  std::snprintf(buf, sizeof buf, integral ? "%.0f" : "%.4g", *r.value);
+  std::string value = buf;
+  if (!r.value_axis.empty()) value += " (" + r.value_axis + ")";
+  if (!r.unit.empty()) value += " " + r.unit;
+  return value;
+}
+
+const char* result_text(Outcome o) {
+  return o == Outcome::pass ? "pass" : o == Outcome::fail ? "FAIL" : "n/a";
+}
+
+std::string aligned(const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::size_t> w;
+  for (const auto& r : rows) {
+    if (w.size() < r.size()) w.resize(r.size(), 0);
+    for (std::size_t i = 0; i < r.size(); ++i) w[i] = std::max(w[i], r[i].size());
+  }
+  std::string out;
+  for (const auto& r : rows) {
+    std::string line = " ";
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      line += " " + r[i] + (i + 1 < r.size() ? std::string(w[i] - r[i].size() + 1, ' ') : "");
+    }
+    out += line + "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string side_by_side_table(const std::vector<std::pair<std::string, const Verdict*>>& runs) {
+  std::vector<std::string> names;
+  for (const auto& [label, v] : runs) {
+    for (const CriterionResult& r : v->results) {
+      if (std::find(names.begin(), names.end(), r.name) == names.end()) names.push_back(r.name);
+    }
+  }
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> head{"criterion", "threshold"};
+  for (const auto& [label, v] : runs) {
+    head.push_back(label);
+    head.emplace_back("");
+  }
+  rows.push_back(head);
+  for (const std::string& name : names) {
+    std::vector<std::string> row{name, ""};
+    for (const auto& [label, v] : runs) {
+      const auto it = std::find_if(v->results.begin(), v->results.end(),
+                                   [&](const CriterionResult& r) { return r.name == name; });
+      if (it == v->results.end()) {
+        row.insert(row.end(), {"-", "-"});
+        continue;
+      }
+      if (row[1].empty()) row[1] = threshold_text(*it);
+      row.push_back(value_text(*it));
+      row.emplace_back(result_text(it->outcome));
+    }
+    rows.push_back(row);
+  }
+  std::vector<std::string> total{"verdict", ""};
+  for (const auto& [label, v] : runs) {
+    total.emplace_back(v->status());
+    total.emplace_back("");
+  }
+  rows.push_back(total);
+  return aligned(rows);
+}
+
 std::string verdict_table(const Verdict& v) {
   struct Row {
     std::string name, value, threshold, result;
@@ -257,19 +331,7 @@ std::string verdict_table(const Verdict& v) {
   std::vector<Row> rows;
   rows.push_back({"criterion", "value", "threshold", "result"});
   for (const CriterionResult& r : v.results) {
-    std::string value = "-";
-    if (r.value) {
-      char buf[48];
-      const bool integral = std::abs(*r.value) < 1e15 && *r.value == std::floor(*r.value);
-      std::snprintf(buf, sizeof buf, integral ? "%.0f" : "%.4g", *r.value);
-      value = buf;
-      if (!r.value_axis.empty()) value += " (" + r.value_axis + ")";
-      if (!r.unit.empty()) value += " " + r.unit;
-    }
-    const char* result = r.outcome == Outcome::pass ? "pass"
-                         : r.outcome == Outcome::fail ? "FAIL"
-                                                      : "n/a";
-    rows.push_back({r.name, value, threshold_text(r), result});
+    rows.push_back({r.name, value_text(r), threshold_text(r), result_text(r.outcome)});
   }
   std::size_t w[3] = {0, 0, 0};
   for (const Row& r : rows) {

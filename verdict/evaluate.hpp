@@ -77,6 +77,10 @@ Json verdict_json(const Verdict& v);
 // The table for a terminal: criterion, value, threshold, result; then one line of totals.
 std::string verdict_table(const Verdict& v);
 
+// Several runs' verdicts side by side (e.g. "offline", "bus"): criterion, threshold, then value
+// and result per run; a criterion one run lacks shows "-".
+std::string side_by_side_table(const std::vector<std::pair<std::string, const Verdict*>>& runs);
+
 // Number as text, shortest form that reads back to the same double ("0.05", "1e-06", "nan").
 std::string number_text(double v);
 
