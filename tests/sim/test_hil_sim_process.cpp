@@ -18,6 +18,7 @@ namespace adrc::sim {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 using adrc::test::ProcessResult;
 
@@ -237,6 +238,31 @@ TEST(HilSimVerdict, BadCriteriaAreRejectedBeforeTheRunWithExitTwo) {
   EXPECT_EQ(r.out, "hil-sim: error: " + file + ":4: expect[0].axis: 'w' is not one of: x, y, z, "
                                                "all\n");
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
+}  // namespace
+}  // namespace adrc::sim
+
+namespace adrc::sim {
+namespace {
+
+TEST(HilSimProgress, OnATerminalOnlyAndNotWithQuiet) {
+  const test::ScratchDir dir("progress");
+  const std::string cmd =
+      hil_sim(test::scenario_file("paper"), dir / "run", "--set duration_s=2 --set settle_time_s=1" + kNoClaims);
+  // Not a terminal (a pipe): no progress line.
+  const ProcessResult piped = run(cmd);
+  ASSERT_EQ(piped.status, 0) << piped.out;
+  EXPECT_THAT(piped.out, Not(HasSubstr("s simulated (")));
+  // A terminal (script(1) gives the program a pseudo-terminal): the line, ending at 100 %.
+  const ProcessResult tty = run("script -qec \"" + cmd + "\" /dev/null");
+  ASSERT_EQ(tty.status, 0) << tty.out;
+  EXPECT_THAT(tty.out, HasSubstr("t 2.0 / 2.0 s simulated (100 %)"));
+  EXPECT_THAT(tty.out, HasSubstr("x real time, controller faults 0"));
+  // --quiet on a terminal: nothing at all.
+  const ProcessResult quiet = run("script -qec \"" + cmd + " --quiet\" /dev/null");
+  ASSERT_EQ(quiet.status, 0) << quiet.out;
+  EXPECT_EQ(quiet.out, "");
 }
 
 }  // namespace
