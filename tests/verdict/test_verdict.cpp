@@ -337,5 +337,55 @@ TEST(Junit, OneSuiteOneCasePerCriterionFailuresWithValueAndThreshold) {
   EXPECT_THAT(error, Not(HasSubstr("failures=\"1\"")));
 }
 
+TEST(RunDir, AFolderOnDiskIsJudgedByItsOwnScenarioOfflineOrOnTheBus) {
+  // Given an offline run folder (as hil-sim writes it) of a short run with its own criteria
+  const sim::test::ScratchDir dir("run-dir");
+  const std::string yaml =
+      "name: short\nduration_s: 0.5\nexpect:\n  - {metric: q_err_v.max, max: 0.5}\n"
+      "  - {metric: failsafes, max: 0}\n  - {metric: rt_allocations, max: 0}\n";
+  const sim::ScenarioConfig s = sim::parse_scenario(yaml, "short.yaml");
+  const sim::RunResult r = sim::run(s);
+  const Json doc = sim::run_json(s, r.metrics);
+  sim::test::write_file(dir / "scenario.yaml", s.effective_yaml);
+  const RunFacts facts = offline_facts(doc, s.num_steps());
+  write_verdict_files(dir.path().string(), doc, facts, evaluate(s.expect, facts),
+                      suite_info("hil-sim", s, RunKind::offline, 0.1));
+  // When it is judged from disk, then it is the offline verdict: the bus criteria n/a
+  const JudgedRun off = judge_run_dir(dir.path().string());
+  EXPECT_EQ(off.facts.kind, RunKind::offline);
+  EXPECT_TRUE(off.verdict.ok());
+  EXPECT_EQ(off.verdict.not_applicable, 2u);
+  EXPECT_FALSE(off.document.contains("verdict"));  // the old verdict is not part of the facts
+  // Given the same folder as a bus run: a "hil" part and the two programs' summaries
+  Json bus_doc = doc;
+  bus_doc["hil"] = Json{{"plant_exit", 0}, {"controller_exit", 0}};
+  sim::test::write_file(dir / "metrics.json", bus_doc.dump(2));
+  sim::test::write_file(dir / "controller-summary.json",
+                        R"({"failsafe": {"failsafes": 2}, "allocations": {"counted": true, "count": 0}})");
+  sim::test::write_file(dir / "plant-summary.json",
+                        R"({"status": "finished", "node": {"steps": 500, "plant_time_s": 0.5},
+                            "allocations": {"counted": true, "count": 0}})");
+  const JudgedRun bus = judge_run_dir(dir.path().string());
+  EXPECT_EQ(bus.facts.kind, RunKind::bus);
+  EXPECT_TRUE(bus.verdict.completed);
+  EXPECT_EQ(bus.verdict.results[2].outcome, Outcome::fail);  // 2 failsafes
+  EXPECT_EQ(bus.verdict.results[3].outcome, Outcome::pass);  // 0 allocations, both counted
+  write_verdict_files(dir.path().string(), bus.document, bus.facts, bus.verdict,
+                      suite_info("hil-run", bus.scenario, RunKind::bus, 0.0));
+  const Json written = Json::parse(sim::test::read_file(dir / "metrics.json"));
+  EXPECT_EQ(written["bus_metrics"]["failsafes"], 2.0);
+  EXPECT_EQ(written["verdict"]["status"], "fail");
+  EXPECT_THAT(sim::test::read_file(dir / "junit.xml"), HasSubstr("classname=\"short.bus\""));
+  // Side by side: one line per criterion, one column pair per run
+  const std::string table = side_by_side_table({{"offline", &off.verdict}, {"bus", &bus.verdict}});
+  EXPECT_THAT(table, HasSubstr("offline"));
+  EXPECT_THAT(table, HasSubstr("failsafes <= 0"));
+  EXPECT_THAT(table, ::testing::ContainsRegex("failsafes <= 0 +<= 0 +- +n/a +2 +FAIL"));
+  EXPECT_THAT(table, ::testing::ContainsRegex("verdict +pass +fail"));
+  // A folder without metrics.json cannot be judged
+  std::filesystem::remove(dir / "metrics.json");
+  EXPECT_THROW(judge_run_dir(dir.path().string()), std::runtime_error);
+}
+
 }  // namespace
 }  // namespace adrc::verdict
