@@ -292,11 +292,14 @@ def events_section(run):
     fig.suptitle(f"overruns and failsafe events, scenario {run.metrics.get('scenario', '?')}",
                  fontsize=10)
     rows = ""
+    # Event times are the host's CLOCK_MONOTONIC; the log's first wake-up is the run's start.
+    start_ns = float(c["woke"][0]) if c is not None and "woke" in c and len(c["woke"]) else 0.0
     for e in (run.controller or {}).get("failsafe", {}).get("events", []):
-        rows += (f"<tr><td>{fmt(e.get('time_ns', 0) * 1e-9)}</td><td>{esc(e.get('from'))}</td>"
+        since = (e.get("time_ns", 0) - start_ns) * 1e-9
+        rows += (f"<tr><td>{since:.3f}</td><td>{esc(e.get('from'))}</td>"
                  f"<td>{esc(e.get('to'))}</td><td>{esc(e.get('reason'))}</td></tr>")
-    table = (f"<table><tr><th>time [s]</th><th>from</th><th>to</th><th>reason</th></tr>{rows}"
-             "</table>" if rows else "")
+    table = ("<table><tr><th>wall time since the first sample [s]</th><th>from</th><th>to</th>"
+             f"<th>reason</th></tr>{rows}</table>" if rows else "")
     return "<h2>Overruns and failsafe events</h2>" + img(png_of(fig), "events") + table
 
 

@@ -48,10 +48,10 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < judged.size(); ++i) {
     const verdict::JudgedRun& j = judged[i];
     all_ok = all_ok && j.verdict.ok();
-    std::string label = labels.empty() ? std::filesystem::path(dirs[i]).filename().string()
+    std::string label = labels.empty() ? std::filesystem::path(dirs[i]).filename().string() +
+                                             " (" + verdict::to_string(j.facts.kind) + ")"
                                        : labels[i];
-    if (label.empty()) label = dirs[i];
-    columns.emplace_back(label + " (" + verdict::to_string(j.facts.kind) + ")", &j.verdict);
+    columns.emplace_back(label, &j.verdict);
     if (no_write) continue;
     try {
       verdict::write_verdict_files(dirs[i], j.document, j.facts, j.verdict,

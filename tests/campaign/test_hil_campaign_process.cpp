@@ -120,5 +120,19 @@ TEST(HilCampaignProcess, ABusSubsetWhoseRunsFailIsReportedAndTheCampaignEnds) {
   EXPECT_EQ(std::count(hil.begin(), hil.end(), '\n'), 3);
 }
 
+TEST(HilCampaignProcess, ProgressOnATerminalOnly) {
+  const sim::test::ScratchDir dir("campaign-progress");
+  write_campaign(dir / "c.yaml");
+  const std::string cmd = kCampaign + " " + q((dir / "c.yaml").string()) + " --out " +
+                          q((dir / "o").string()) + " --no-report --no-plots --shard 1/3";
+  // script(1) runs it on a pseudo-terminal
+  const auto tty = run("script -qec \"" + cmd + "\" /dev/null");
+  EXPECT_EQ(tty.status, 3) << tty.out;
+  EXPECT_THAT(tty.out, HasSubstr("[hil-campaign] 4 / 4 points, 2 failed, 0 errors"));
+  const auto quiet = run("script -qec \"" + cmd + " --quiet\" /dev/null");
+  EXPECT_EQ(quiet.status, 3);
+  EXPECT_EQ(quiet.out, "");
+}
+
 }  // namespace
 }  // namespace adrc::campaign
