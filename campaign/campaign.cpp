@@ -312,8 +312,8 @@ CampaignSpec load_campaign(const std::string& path) {
   };
   if (spec.plot.x.empty()) spec.plot.x = spec.parameters[0].name;
   if (spec.plot.y.empty() && spec.parameters.size() > 1) spec.plot.y = spec.parameters[1].name;
-  for (const char* key : {"x", "y"}) {
-    const std::string& name = key[0] == 'x' ? spec.plot.x : spec.plot.y;
+  for (const auto& [key, name] : {std::pair<const char*, const std::string&>{"x", spec.plot.x},
+                                   std::pair<const char*, const std::string&>{"y", spec.plot.y}}) {
     if (!name.empty() && !is_param(name)) {
       src.fail(plot.at(key), std::string("plot.") + key, "'" + name + "' is not a parameter");
     }

@@ -147,15 +147,7 @@ HilOutcome run_hil_subset(const CampaignSpec& spec, const Table& table, const st
                               point.overrides));
       bus = j.verdict.status();
       double worst = -INFINITY;
-      const verdict::Json* m = &j.document["metrics"];
-      std::size_t begin = 0;
-      const std::string& name = spec.plot.metric;
-      while (m != nullptr && begin <= name.size()) {
-        const std::size_t end = std::min(name.find('.', begin), name.size());
-        const std::string key = name.substr(begin, end - begin);
-        m = m->is_object() && m->contains(key) ? &(*m)[key] : nullptr;
-        begin = end + 1;
-      }
+      const verdict::Json* m = verdict::json_at_path(j.document, "metrics." + spec.plot.metric);
       if (m != nullptr && m->is_array()) {
         for (const auto& v : *m) worst = std::max(worst, v.is_number() ? v.get<double>() : NAN);
       } else if (m != nullptr && m->is_number()) {

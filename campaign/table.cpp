@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "sim/criteria.hpp"
+#include "verdict/evaluate.hpp"
 
 namespace adrc::campaign {
 
@@ -131,15 +132,7 @@ Row make_row(const Point& point, const std::string& verdict, const std::string& 
   r.push_back(failed);
   for (const sim::MetricInfo& m : sim::metric_catalogue()) {
     if (m.source != sim::MetricSource::offline) continue;
-    // The key as in metrics.json ("q_err_v.max" is metrics["q_err_v"]["max"]).
-    const Json* node = metrics.is_object() ? &metrics : nullptr;
-    const std::string name = m.name;
-    for (std::size_t begin = 0; node != nullptr && begin <= name.size();) {
-      const std::size_t end = std::min(name.find('.', begin), name.size());
-      const std::string key = name.substr(begin, end - begin);
-      node = node->is_object() && node->contains(key) ? &(*node)[key] : nullptr;
-      begin = end + 1;
-    }
+    const Json* node = metrics.is_object() ? verdict::json_at_path(metrics, m.name) : nullptr;
     // A number as is, NaN (null in metrics.json) as "nan"; "" when the point did not run.
     const auto text = [](const Json* n) {
       return n->is_number() ? number_text(n->get<double>()) : std::string("nan");

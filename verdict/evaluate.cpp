@@ -7,10 +7,7 @@
 
 namespace adrc::verdict {
 
-namespace {
-
-// The JSON node at a dotted path ("q_err_v.max"), or nullptr.
-const Json* at_path(const Json& root, const std::string& path) {
+const Json* json_at_path(const Json& root, const std::string& path) {
   const Json* node = &root;
   std::size_t begin = 0;
   while (begin <= path.size()) {
@@ -22,6 +19,8 @@ const Json* at_path(const Json& root, const std::string& path) {
   }
   return node;
 }
+
+namespace {
 
 bool within(double v, const std::optional<double>& min, const std::optional<double>& max) {
   return (!min || v >= *min) && (!max || v <= *max);  // NaN: false
@@ -143,7 +142,7 @@ CriterionResult judge(const sim::Criterion& c, const RunFacts& facts) {
       r.message = "not applicable: an offline run has no bus (measured by hil-run)";
       return r;
     }
-    node = facts.bus.is_object() ? at_path(facts.bus, c.metric) : nullptr;
+    node = facts.bus.is_object() ? json_at_path(facts.bus, c.metric) : nullptr;
     if (node == nullptr) {
       r.message = "not recorded by this bus run";
       return r;
@@ -151,8 +150,8 @@ CriterionResult judge(const sim::Criterion& c, const RunFacts& facts) {
   } else {
     const bool whole = c.over == sim::CriterionWindow::run &&
                        info->windows == sim::MetricWindows::settled_and_run;
-    const Json* base = whole ? at_path(facts.metrics, "whole_run") : &facts.metrics;
-    node = base != nullptr ? at_path(*base, c.metric) : nullptr;
+    const Json* base = whole ? json_at_path(facts.metrics, "whole_run") : &facts.metrics;
+    node = base != nullptr ? json_at_path(*base, c.metric) : nullptr;
     if (node == nullptr) {
       r.message = std::string("no '") + (whole ? "whole_run." : "") + c.metric +
                   "' in the run's metrics";

@@ -81,6 +81,9 @@ std::string verdict_table(const Verdict& v);
 // and result per run; a criterion one run lacks shows "-".
 std::string side_by_side_table(const std::vector<std::pair<std::string, const Verdict*>>& runs);
 
+// The node at a dotted path of a JSON object ("q_err_v.max" is j["q_err_v"]["max"]), or nullptr.
+const Json* json_at_path(const Json& root, const std::string& path);
+
 // Number as text, shortest form that reads back to the same double ("0.05", "1e-06", "nan").
 std::string number_text(double v);
 
