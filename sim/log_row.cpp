@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "common/errno_text.hpp"
 #include "sim/format_g9.hpp"
 
 namespace adrc::sim {
@@ -91,8 +92,7 @@ CsvLogWriter::CsvLogWriter(const std::string& path)
       file_(std::fopen(path.c_str(), "wb")),
       buffer_(std::make_unique<char[]>(kFlushBytes + kMaxCsvRowChars)) {
   if (!file_) {
-    throw std::runtime_error(
-        path + ": cannot create the log file: " + std::generic_category().message(errno));
+    throw std::runtime_error(path + ": cannot create the log file: " + errno_text(errno));
   }
   const std::string& h = csv_header();
   std::memcpy(buffer_.get(), h.data(), h.size());

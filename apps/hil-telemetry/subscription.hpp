@@ -11,6 +11,7 @@
 
 #include "dds/clock.hpp"
 #include "dds/topics.hpp"
+#include "rt/clock.hpp"
 
 namespace adrc::tools {
 
@@ -20,6 +21,16 @@ struct TopicSelection {
   bool status = false;
   bool reference = false;
 };
+
+// What a subscription to `topics` reads, for the DDS Security permission check.
+inline dds::TopicUse topic_use(const TopicSelection& topics) {
+  dds::TopicUse use;
+  if (topics.telemetry) use.subscribe.push_back("Telemetry");
+  if (topics.truth) use.subscribe.push_back("PlantTruth");
+  if (topics.status) use.subscribe.push_back("BenchStatus");
+  if (topics.reference) use.subscribe.push_back("AttitudeReference");
+  return use;
+}
 
 // Reception context of one sample.
 struct Rx {
@@ -83,7 +94,7 @@ std::size_t Subscription::drain(std::optional<dds::Reader<T>>& reader,
   for (;;) {
     const dds::TakeResult r = reader->take(buffer);
     if (!r.status.ok()) throw dds::DdsError("dds_take(" + reader->topic_name() + ")", r.status.rc);
-    const Rx base{buffer.info(0), dds::wall_ns(), dds::monotonic_ns()};
+    const Rx base{buffer.info(0), dds::wall_ns(), rt::monotonic_now_ns()};
     for (std::size_t i = 0; i < r.count; ++i) {
       if (!buffer.valid(i)) continue;
       if (vehicle_ && buffer[i].vehicle_id != *vehicle_) continue;
