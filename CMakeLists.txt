@@ -39,3 +39,5 @@ add_subdirectory(apps)
 add_subdirectory(tests)
 add_subdirectory(bench)
 add_subdirectory(fuzz)
+
+include(AdrcInstall)

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/data_files.hpp"
 #include "plant/random.hpp"
 #include "sim/scenario.hpp"
 
@@ -247,7 +248,9 @@ Shard parse_shard(const std::string& text) {
   return s;
 }
 
-CampaignSpec load_campaign(const std::string& path) {
+CampaignSpec load_campaign(const std::string& given) {
+  // "paper-robustness" or "scenarios/campaigns/paper-robustness.yaml" from any folder.
+  const std::string path = find_data_file(given, "scenarios/campaigns", ".yaml");
   CampaignSpec spec;
   spec.file = path;
   const std::string text = read_text(path, "campaign file");

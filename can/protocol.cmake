@@ -12,6 +12,6 @@ set(_adrc_can_protocol_sources
   ${CMAKE_CURRENT_LIST_DIR}/busload.cpp
   ${CMAKE_CURRENT_LIST_DIR}/candump_parse.cpp
 )
-target_sources(can PRIVATE ${_adrc_can_protocol_sources})
+target_sources(can_codec PRIVATE ${_adrc_can_protocol_sources})
 set_property(GLOBAL PROPERTY ADRC_CAN_PROTOCOL_SOURCES
   ${_adrc_can_protocol_sources} ${CMAKE_CURRENT_LIST_DIR}/frame.cpp)

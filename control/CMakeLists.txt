@@ -9,6 +9,8 @@ add_library(control STATIC
   param_checks.cpp
   reference_generator.cpp
 )
-target_include_directories(control PUBLIC ${PROJECT_SOURCE_DIR})
+include(GNUInstallDirs)
+target_include_directories(control PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/adrc_hil>)
 target_link_libraries(control PUBLIC adrc_common Eigen3::Eigen)
 adrc_target_defaults(control)

@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "common/data_files.hpp"
 #include "control/param_checks.hpp"
 #include "plant/plant.hpp"
 #include "plant/random.hpp"
@@ -545,7 +546,9 @@ ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& s
   return std::move(p.config);
 }
 
-ScenarioConfig load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+ScenarioConfig load_scenario(const std::string& given, const std::vector<std::string>& overrides) {
+  // "paper", "paper.yaml" or "scenarios/paper.yaml" from any folder: the data files' scenarios/.
+  const std::string path = find_data_file(given, "scenarios", ".yaml");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path, "cannot open the scenario file");
   std::ostringstream text;

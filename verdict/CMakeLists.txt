@@ -10,4 +10,3 @@ add_library(verdict STATIC
 target_include_directories(verdict PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(verdict PUBLIC sim)
 adrc_target_defaults(verdict)
-target_compile_definitions(verdict PRIVATE ADRC_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")

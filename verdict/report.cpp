@@ -1,5 +1,7 @@
 #include "verdict/report.hpp"
 
+#include "common/data_files.hpp"
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -7,10 +9,6 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
-
-#ifndef ADRC_SCRIPTS_DIR
-#error "ADRC_SCRIPTS_DIR must name the source tree's scripts folder"
-#endif
 
 extern char** environ;
 
@@ -61,7 +59,7 @@ std::string script_path(const std::string& name) {
     const char* env = std::getenv("ADRC_REPORT_SCRIPT");
     if (env != nullptr && *env != '\0') return env;
   }
-  return std::string(ADRC_SCRIPTS_DIR) + "/" + name;
+  return find_data_file("scripts/" + name);
 }
 
 std::string write_report(const std::string& dir, const std::vector<std::string>& args,

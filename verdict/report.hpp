@@ -20,7 +20,8 @@ struct CommandResult {
 CommandResult run_command(const std::vector<std::string>& argv, bool quiet);
 
 std::string python_interpreter();
-// A script of the source tree's scripts/ folder ("report.py"), or $ADRC_REPORT_SCRIPT for it.
+// A script of the scripts/ folder ("report.py") of the data files (common/data_files.hpp: the
+// installed share/adrc-hil or the source tree), or $ADRC_REPORT_SCRIPT for report.py.
 std::string script_path(const std::string& name);
 
 // Runs `python scripts/report.py DIR ARGS...`; returns "" on success, else what went wrong.

@@ -15,6 +15,7 @@
 #include "campaign/campaign.hpp"
 #include "campaign/runner.hpp"
 #include "campaign/table.hpp"
+#include "common/data_files.hpp"
 #include "verdict/report.hpp"
 
 namespace {
@@ -124,7 +125,7 @@ int main(int argc, char** argv) {
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
   std::string shard_text = "1/1";
   cp::HilOptions hil;
-  hil.hil_run = ADRC_HIL_RUN_EXE;
+  hil.hil_run = adrc::sibling_program("hil-run", ADRC_HIL_RUN_EXE);  // installed: next to this one
   app.add_option("CAMPAIGN", file, "campaign file (YAML), e.g. scenarios/campaigns/paper-robustness.yaml")
       ->required();
   add_output_options(app, o);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <string>
 
+#include "common/data_files.hpp"
 #include "hil/process/launcher.hpp"
 #include "hil/process/options.hpp"
 
@@ -19,8 +20,9 @@ int main(int argc, char** argv) {
       "vcan (scripts/vcan-sandbox -- scripts/hil ...) and on a real interface.",
       "hil-run"};
   adrc::hil::LaunchConfig c;
-  c.plant_exe = HIL_PLANT_EXE;
-  c.controller_exe = HIL_CONTROLLER_EXE;
+  // Installed, the two programs are next to hil-run; in a build tree, where CMake built them.
+  c.plant_exe = adrc::sibling_program("hil-plant", HIL_PLANT_EXE);
+  c.controller_exe = adrc::sibling_program("hil-controller", HIL_CONTROLLER_EXE);
   c.out_dir = "hil-run";
   app.add_option("SCENARIO", c.scenario, "scenario file (YAML), e.g. scenarios/paper.yaml")
       ->required();

@@ -11,5 +11,5 @@ add_library(hil_node STATIC
   plant_node.cpp
   reference_input.cpp)
 target_include_directories(hil_node PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hil_node PUBLIC control plant can rt)
+target_link_libraries(hil_node PUBLIC control plant can_codec rt)
 adrc_target_defaults(hil_node)
