@@ -18,7 +18,6 @@ add_library(dds STATIC
   error.cpp
   names.cpp
   qos.cpp
-  stop_signal.cpp
   reference_builders.cpp
   reference_validation.cpp
   security.cpp

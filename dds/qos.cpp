@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/config_error.hpp"
+
 namespace adrc::dds {
 
 Qos::Qos() : qos_(dds_create_qos()) {
@@ -48,10 +50,7 @@ Qos& Qos::transient_local() {
 }
 
 Qos& Qos::keep_last(std::int32_t depth) {
-  if (depth < 1 || depth > kMaxHistoryDepth) {
-    throw std::invalid_argument("history depth " + std::to_string(depth) + " out of range [1, " +
-                                std::to_string(kMaxHistoryDepth) + "]");
-  }
+  require_range("Qos", "history depth", depth, 1, kMaxHistoryDepth);
   dds_qset_history(qos_, DDS_HISTORY_KEEP_LAST, depth);
   return *this;
 }
@@ -68,8 +67,8 @@ Qos& Qos::keep_all() {
 
 Qos& Qos::liveliness(dds_liveliness_kind_t kind, std::chrono::nanoseconds lease) {
   if (lease.count() <= 0) {
-    throw std::invalid_argument("liveliness lease " + std::to_string(lease.count()) +
-                                " ns out of range (> 0)");
+    throw ConfigError({"Qos", "liveliness lease", -1, value_text(std::int64_t{lease.count()}),
+                       "> 0", "ns"});
   }
   dds_qset_liveliness(qos_, kind, to_dds_duration(lease));
   return *this;

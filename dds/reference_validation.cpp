@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/config_error.hpp"
+
 namespace adrc::dds {
 
 static_assert(static_cast<int>(RejectReason::kFrequencyLimit) == adrc_msg_REJECT_FREQUENCY_LIMIT);
@@ -23,9 +25,8 @@ constexpr const char* kOmega[3] = {"omega_rad_s[0]", "omega_rad_s[1]", "omega_ra
 void require_in(const char* field, double value, double lo, double hi, bool lo_open) {
   const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi;
   if (!ok) {
-    throw std::invalid_argument("ReferenceLimits." + std::string(field) + " = " +
-                                std::to_string(value) + " out of range " + (lo_open ? "(" : "[") +
-                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    throw ConfigError({"ReferenceLimits", field, -1, value_text(value),
+                       (lo_open ? "(" : "[") + value_text(lo) + ", " + value_text(hi) + "]", ""});
   }
 }
 

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/config_error.hpp"
+
 namespace adrc::dds {
 
 void SequenceTracker::add(std::uint64_t seq) noexcept {
@@ -45,9 +47,7 @@ double LatencyStats::mean_ns() const noexcept {
 }
 
 std::int64_t LatencyStats::percentile_ns(double p) const {
-  if (!(p >= 0.0 && p <= 100.0)) {
-    throw std::invalid_argument("percentile " + std::to_string(p) + " out of range [0, 100]");
-  }
+  require_range("LatencyStats", "percentile", p, 0.0, 100.0, "%");
   if (values_ns_.empty()) return 0;
   std::vector<std::int64_t> sorted = values_ns_;
   // Nearest rank: the smallest value with at least p% of the values <= it.

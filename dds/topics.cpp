@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "common/config_error.hpp"
+
 namespace adrc::dds {
 
 namespace {
@@ -20,9 +22,9 @@ int parse_domain_id(std::string_view text, std::string_view what) {
   int value = -1;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (ec != std::errc() || end != text.data() + text.size() || value < 0 || value > kMaxDomainId) {
-    throw std::invalid_argument(std::string(what) + " '" + std::string(text) +
-                                "' is not a domain id in [0, " + std::to_string(kMaxDomainId) +
-                                "]");
+    throw ConfigError({std::string(what), "", -1, "'" + std::string(text) + "'",
+                       "[0, " + value_text(std::int64_t{kMaxDomainId}) + "]", "",
+                       "is not a domain id"});
   }
   return value;
 }
@@ -40,19 +42,17 @@ BusConfig BusConfig::from_env() {
 }
 
 void BusConfig::validate() const {
-  if (domain_id < 0 || domain_id > kMaxDomainId) {
-    throw std::invalid_argument("domain id " + std::to_string(domain_id) + " out of range [0, " +
-                                std::to_string(kMaxDomainId) + "]");
-  }
+  require_range("BusConfig", "domain id", domain_id, 0, kMaxDomainId);
   const std::string& p = topic_prefix;
   bool ok = !p.empty() && p.size() <= kMaxPrefixLength && p.front() != '/' && p.back() != '/';
   for (std::size_t i = 0; ok && i < p.size(); ++i) {
     ok = is_name_char(p[i]) || (p[i] == '/' && p[i - 1] != '/');
   }
   if (!ok) {
-    throw std::invalid_argument("topic prefix '" + p + "' invalid: 1.." +
-                                std::to_string(kMaxPrefixLength) +
-                                " characters from [A-Za-z0-9_], parts separated by single '/'");
+    throw ConfigError({"BusConfig", "topic prefix", -1, "'" + p + "'",
+                       "1.." + value_text(std::int64_t{kMaxPrefixLength}) +
+                           " characters from [A-Za-z0-9_], parts separated by single '/'",
+                       "", "is not valid"});
   }
 }
 

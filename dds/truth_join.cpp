@@ -4,19 +4,25 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/config_error.hpp"
+
 namespace adrc::dds {
 
 void JoinOptions::validate() const {
   if (tolerance_ns < 0) {
-    throw std::invalid_argument("join tolerance " + std::to_string(tolerance_ns) +
-                                " ns out of range (>= 0)");
+    throw ConfigError({"JoinOptions", "tolerance", -1, value_text(std::int64_t{tolerance_ns}),
+                       ">= 0", "ns"});
   }
   if (hold_ns < 0) {
-    throw std::invalid_argument("join hold " + std::to_string(hold_ns) + " ns out of range (>= 0)");
+    throw ConfigError({"JoinOptions", "hold", -1, value_text(std::int64_t{hold_ns}), ">= 0", "ns"});
   }
-  if (max_truth < 2 || max_pending < 1) {
-    throw std::invalid_argument("join buffers: max_truth " + std::to_string(max_truth) +
-                                " (>= 2), max_pending " + std::to_string(max_pending) + " (>= 1)");
+  if (max_truth < 2) {
+    throw ConfigError({"JoinOptions", "max_truth", -1,
+                       value_text(static_cast<std::int64_t>(max_truth)), ">= 2", ""});
+  }
+  if (max_pending < 1) {
+    throw ConfigError({"JoinOptions", "max_pending", -1,
+                       value_text(static_cast<std::int64_t>(max_pending)), ">= 1", ""});
   }
 }
 

@@ -1,6 +1,7 @@
 #include "verdict/report.hpp"
 
 #include "common/data_files.hpp"
+#include "common/errno_text.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -30,13 +31,13 @@ CommandResult run_command(const std::vector<std::string>& argv, bool quiet) {
   const int rc = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) {
-    r.error = "cannot start " + argv[0] + ": " + std::strerror(rc);
+    r.error = "cannot start " + argv[0] + ": " + errno_text(rc);
     return r;
   }
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) {
-      r.error = std::string("waitpid: ") + std::strerror(errno);
+      r.error = errno_text("waitpid", errno);
       return r;
     }
   }

@@ -11,6 +11,7 @@
 #include "apps/hil-can/message_json.hpp"
 #include "can/candump_parse.hpp"
 #include "can/dronecan/messages.hpp"
+#include "common/errno_text.hpp"
 
 namespace adrc::hil_can {
 namespace {
@@ -146,7 +147,7 @@ int run_decode(const DecodeOptions& options, std::istream& stdin_stream, std::os
   if (options.input != "-") {
     file.open(options.input);
     if (!file) {
-      err << "hil-can decode: cannot open '" << options.input << "': " << std::strerror(errno)
+      err << "hil-can decode: cannot open '" << options.input << "': " << errno_text(errno)
           << "\n";
       return 1;
     }

@@ -21,9 +21,9 @@
 #include "dds/clock.hpp"
 #include "dds/reference_builders.hpp"
 #include "dds/reference_validation.hpp"
-#include "dds/stop_signal.hpp"
 #include "dds/topics.hpp"
 #include "rt/clock.hpp"
+#include "rt/stop_signals.hpp"
 
 namespace {
 
@@ -56,7 +56,7 @@ std::chrono::nanoseconds seconds(double s) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(s));
 }
 
-int publish(const Options& o, adrc_msg_AttitudeReference reference) {
+int publish(const Options& o, adrc_msg_AttitudeReference reference, rt::StopSignals& stop) {
   dds::set_sender(reference, o.sender);
   if (!o.no_check) {
     dds::ReferenceLimits limits;
@@ -103,7 +103,7 @@ int publish(const Options& o, adrc_msg_AttitudeReference reference) {
   std::uint64_t n = 0;
   bool warned = false;
   while (
-      !dds::stop_requested() && (o.count == 0 || n < o.count) &&
+      !stop.requested() && (o.count == 0 || n < o.count) &&
       (o.duration_s <= 0.0 || std::chrono::steady_clock::now() - start < seconds(o.duration_s))) {
     reference.seq = static_cast<std::uint32_t>(n);
     reference.stamp_ns = rt::monotonic_now_ns();
@@ -171,7 +171,7 @@ int main(int argc, char** argv) {
   auto* hold = app.add_subcommand("hold", "hold the current desired attitude (w_d = 0)");
   CLI11_PARSE(app, argc, argv);
 
-  dds::install_stop_handler();
+  rt::StopSignals stop;  // before any thread (DDS starts its own)
   try {
     const auto v = static_cast<std::uint16_t>(o.vehicle_id);
     adrc_msg_AttitudeReference r{};
@@ -202,7 +202,7 @@ int main(int argc, char** argv) {
     } else if (hold->parsed()) {
       r = dds::make_hold_reference(v);
     }
-    return publish(o, r);
+    return publish(o, r, stop);
   } catch (const std::invalid_argument& e) {
     std::cerr << "hil-reference: " << e.what() << "\n";
     return 2;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "dds/cli.hpp"
+#include "rt/stop_signals.hpp"
 
 namespace adrc::tools {
 
@@ -38,9 +39,10 @@ struct StatsOptions {
   double warmup_s = 0.0;    // latency ignores the samples of the first warmup_s after the first
 };
 
-int run_echo(const EchoOptions& options);
-int run_record(const RecordOptions& options);
-int run_stats(const StatsOptions& options);
+// Each runs until its end condition or a SIGINT/SIGTERM/SIGHUP taken through `stop`.
+int run_echo(const EchoOptions& options, rt::StopSignals& stop);
+int run_record(const RecordOptions& options, rt::StopSignals& stop);
+int run_stats(const StatsOptions& options, rt::StopSignals& stop);
 
 // Shared by the commands.
 std::optional<std::uint16_t> vehicle_filter(const CommonOptions& options);

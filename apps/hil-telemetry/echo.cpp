@@ -3,7 +3,6 @@
 #include <optional>
 
 #include "commands.hpp"
-#include "dds/stop_signal.hpp"
 #include "format.hpp"
 #include "rt/clock.hpp"
 #include "subscription.hpp"
@@ -68,7 +67,7 @@ struct EchoSink : SinkBase {
 
 }  // namespace
 
-int run_echo(const EchoOptions& o) {
+int run_echo(const EchoOptions& o, rt::StopSignals& stop) {
   const TopicSelection topics{o.telemetry, o.truth, o.status, o.reference};
   const dds::BusConfig config = o.common.bus.resolve(topic_use(topics));
   Subscription sub(config, topics, vehicle_filter(o.common));
@@ -79,7 +78,7 @@ int run_echo(const EchoOptions& o) {
   const auto timeout_ns = static_cast<std::int64_t>(o.common.timeout_s * 1e9);
   const auto duration_ns = static_cast<std::int64_t>(o.common.duration_s * 1e9);
   bool silent_warned = false;
-  while (!dds::stop_requested()) {
+  while (!stop.requested()) {
     sub.poll(kPollTimeout, sink);
     const std::int64_t now = rt::monotonic_now_ns();
     sink.print(sink.telemetry, now, min_interval_ns);

@@ -8,7 +8,6 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "dds/stop_signal.hpp"
 
 namespace {
 
@@ -76,7 +75,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
 
   CLI11_PARSE(app, argc, argv);
-  adrc::dds::install_stop_handler();
+  adrc::rt::StopSignals stop;  // before any thread (DDS starts its own)
   try {
     if (echo_cmd->parsed()) {
       if (!topics.empty()) {
@@ -88,10 +87,10 @@ int main(int argc, char** argv) {
         echo.status = has("status");
         echo.reference = has("reference");
       }
-      return adrc::tools::run_echo(echo);
+      return adrc::tools::run_echo(echo, stop);
     }
-    if (record_cmd->parsed()) return adrc::tools::run_record(record);
-    return adrc::tools::run_stats(stats);
+    if (record_cmd->parsed()) return adrc::tools::run_record(record, stop);
+    return adrc::tools::run_stats(stats, stop);
   } catch (const std::invalid_argument& e) {
     std::cerr << "hil-telemetry: " << e.what() << "\n";
     return 2;

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "common/errno_text.hpp"
 #include "dds/sample_fields.hpp"
-#include "dds/stop_signal.hpp"
 #include "dds/stream_stats.hpp"
 #include "dds/truth_join.hpp"
 #include "rt/clock.hpp"
@@ -52,7 +52,7 @@ class CsvWriter {
   explicit CsvWriter(const std::string& path)
       : buffer_(1 << 20), file_(std::fopen(path.c_str(), "w")) {
     if (!file_) {
-      throw std::runtime_error("cannot open '" + path + "' for writing: " + std::strerror(errno));
+      throw std::runtime_error("cannot open '" + path + "' for writing: " + errno_text(errno));
     }
     // Written out when full and every second (flush()); glibc ignores the size without a buffer.
     std::setvbuf(file_.get(), buffer_.data(), _IOFBF, buffer_.size());
@@ -81,14 +81,14 @@ class CsvWriter {
   }
   void flush() {
     if (std::fflush(file_.get()) != 0)
-      throw std::runtime_error(std::string("write failed: ") + std::strerror(errno));
+      throw std::runtime_error("write failed: " + errno_text(errno));
   }
   std::uint64_t rows() const noexcept { return rows_; }
 
  private:
   void put() {
     if (std::fwrite(line_.data(), 1, line_.size(), file_.get()) != line_.size()) {
-      throw std::runtime_error(std::string("write failed: ") + std::strerror(errno));
+      throw std::runtime_error("write failed: " + errno_text(errno));
     }
   }
   std::vector<char> buffer_;  // outlives file_ (declared first, destroyed last)
@@ -99,7 +99,7 @@ class CsvWriter {
 
 }  // namespace
 
-int run_record(const RecordOptions& o) {
+int run_record(const RecordOptions& o, rt::StopSignals& stop) {
   const TopicSelection topics{.telemetry = true, .truth = true};
   const dds::BusConfig config = o.common.bus.resolve(topic_use(topics));
   dds::JoinOptions join;
@@ -122,7 +122,7 @@ int run_record(const RecordOptions& o) {
   int rc = 0;
   const char* why = "interrupted";
   for (;;) {
-    if (dds::stop_requested()) break;
+    if (stop.requested()) break;
     sub.poll(kPollTimeout, sink);
     const std::int64_t now = rt::monotonic_now_ns();
     sink.joiner.drain(now, emit);

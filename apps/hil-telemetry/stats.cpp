@@ -9,7 +9,6 @@
 #include <utility>
 
 #include "commands.hpp"
-#include "dds/stop_signal.hpp"
 #include "dds/stream_stats.hpp"
 #include "rt/clock.hpp"
 #include "subscription.hpp"
@@ -88,7 +87,7 @@ void print_summary(const StatsSink& sink) {
 
 }  // namespace
 
-int run_stats(const StatsOptions& o) {
+int run_stats(const StatsOptions& o, rt::StopSignals& stop) {
   const TopicSelection topics{.telemetry = true, .truth = true, .status = true};
   const dds::BusConfig config = o.common.bus.resolve(topic_use(topics));
   Subscription sub(config, topics, vehicle_filter(o.common));
@@ -101,7 +100,7 @@ int run_stats(const StatsOptions& o) {
   const auto duration_ns = static_cast<std::int64_t>(o.common.duration_s * 1e9);
   const auto interval_ns = static_cast<std::int64_t>(o.interval_s * 1e9);
   std::int64_t next_print_ns = start_ns + interval_ns;
-  while (!dds::stop_requested()) {
+  while (!stop.requested()) {
     sub.poll(kPollTimeout, sink);
     const std::int64_t now = rt::monotonic_now_ns();
     if (sink.received == 0) {

@@ -12,7 +12,6 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <cinttypes>
-#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
@@ -27,13 +26,9 @@
 #include "rt/periodic_timer.hpp"
 #include "rt/rt_thread.hpp"
 #include "rt/spsc_queue.hpp"
+#include "rt/stop_signals.hpp"
 
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_signal(int) {
-  g_interrupted.store(true);
-}
 
 struct Options {
   std::int64_t interval_us = 1000;
@@ -67,7 +62,7 @@ void print_line(const Options& o, int priority, const Snapshot& s) {
   std::fflush(stdout);
 }
 
-int run(const Options& o) {
+int run(const Options& o, adrc::rt::StopSignals& stop_signals) {
   namespace rt = adrc::rt;
   rt::RtThreadConfig cfg;
   cfg.name = "rt-latency";
@@ -123,7 +118,7 @@ int run(const Options& o) {
                   : rt::monotonic_now_ns() + static_cast<std::int64_t>(o.duration_s * 1e9);
   std::int64_t next_print_ns = rt::monotonic_now_ns() + rt::kNsPerSec;
   std::int64_t sample = 0;
-  while (!g_interrupted.load() && !thread.finished() && rt::monotonic_now_ns() < end_ns) {
+  while (!stop_signals.requested() && !thread.finished() && rt::monotonic_now_ns() < end_ns) {
     rt::Deadline::after(10 * rt::kNsPerMs).sleep_until();
     while (samples->try_pop(sample)) samples_out << sample << '\n';
     if (!o.quiet && rt::monotonic_now_ns() >= next_print_ns) {
@@ -165,10 +160,9 @@ int main(int argc, char** argv) {
   app.add_option("--samples", o.samples_path, "write every wake-up latency [ns] to this file");
   CLI11_PARSE(app, argc, argv);
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  adrc::rt::StopSignals stop_signals;  // before any thread: SIGINT/SIGTERM/SIGHUP only through it
   try {
-    return run(o);
+    return run(o, stop_signals);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rt-latency: error: %s\n", e.what());
     return 1;

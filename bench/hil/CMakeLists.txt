@@ -8,6 +8,7 @@ adrc_target_defaults(can_echo)
 
 add_library(bench_hil STATIC response_matcher.cpp)
 target_include_directories(bench_hil PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(bench_hil PUBLIC adrc_common)
 adrc_target_defaults(bench_hil)
 
 add_executable(can_rtt can_rtt.cpp)

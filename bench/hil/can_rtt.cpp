@@ -16,7 +16,6 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <cinttypes>
-#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -31,22 +30,19 @@
 #include "can/dronecan/messages.hpp"
 #include "can/dronecan/transport.hpp"
 #include "can/socketcan.hpp"
+#include "common/errno_text.hpp"
 #include "rt/clock.hpp"
 #include "rt/deadline.hpp"
 #include "rt/latency_histogram.hpp"
 #include "rt/periodic_timer.hpp"
 #include "rt/rt_thread.hpp"
+#include "rt/stop_signals.hpp"
 
 namespace {
 
 namespace bench = adrc::can::bench;
 namespace dc = adrc::can::dronecan;
 namespace rt = adrc::rt;
-
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_signal(int) {
-  g_interrupted.store(true);
-}
 
 struct Options {
   std::string iface;
@@ -215,7 +211,7 @@ void print_json(const Options& o, const Result& r) {
       s.count, s.negative_count, s.min_ns, s.mean_ns, s.p50_ns, s.p99_ns, s.p999_ns, s.max_ns);
 }
 
-int run(const Options& o) {
+int run(const Options& o, rt::StopSignals& stop_signals) {
   // Configure: sockets, matcher, sample store, then the thread.
   adrc::can::Options tx_opt;
   tx_opt.receive_data = false;
@@ -238,7 +234,7 @@ int run(const Options& o) {
   rt::RtThread thread(
       cfg, [&](const rt::StopFlag& stop) { measure(o, tx, rx, matcher, samples, stop, *result); });
   while (!thread.finished()) {
-    if (g_interrupted.load()) thread.request_stop();
+    if (stop_signals.requested()) thread.request_stop();
     rt::Deadline::after(20 * rt::kNsPerMs).sleep_until();
   }
   thread.join();
@@ -246,7 +242,7 @@ int run(const Options& o) {
   Result& r = *result;
   if (r.rx_errno != 0) {
     std::fprintf(stderr, "can_rtt: error: receiving on %s: %s (measurement ended early)\n",
-                 o.iface.c_str(), std::strerror(r.rx_errno));
+                 o.iface.c_str(), adrc::errno_text(r.rx_errno).c_str());
   }
   r.match = matcher.counters();
   r.forgotten = matcher.forgotten();
@@ -294,10 +290,9 @@ int main(int argc, char** argv) {
   app.add_option("--samples", o.samples_path, "write every response time [ns] to this file");
   CLI11_PARSE(app, argc, argv);
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  rt::StopSignals stop_signals;  // before any thread: SIGINT/SIGTERM/SIGHUP only through it
   try {
-    return run(o);
+    return run(o, stop_signals);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "can_rtt: error: %s\n", e.what());
     return 1;

@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/config_error.hpp"
+
 namespace adrc::bench {
 
 const char* to_string(MatchMode mode) noexcept {
@@ -12,8 +14,8 @@ const char* to_string(MatchMode mode) noexcept {
 ResponseMatcher::ResponseMatcher(MatchMode mode, std::int64_t answer_timeout_ns)
     : mode_(mode), timeout_ns_(answer_timeout_ns) {
   if (answer_timeout_ns <= 0) {
-    throw std::invalid_argument("answer timeout " + std::to_string(answer_timeout_ns) +
-                                " ns; allowed: > 0");
+    throw ConfigError({"ResponseMatcher", "answer timeout", -1,
+                       value_text(std::int64_t{answer_timeout_ns}), "> 0", "ns"});
   }
 }
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "can/dronecan/crc.hpp"
+#include "common/config_error.hpp"
 
 namespace adrc::can::dronecan {
 
@@ -16,16 +17,11 @@ std::uint64_t RxCounters::rejected_frames() const noexcept {
 
 Reassembler::Reassembler(const ReassemblerConfig& config) : config_(config) {
   if (config.accept == nullptr) {
-    throw std::invalid_argument("Reassembler: accept function must not be null");
+    throw ConfigError({"Reassembler", "accept", -1, "", "", "", "must not be null"});
   }
-  if (config.timeout_us < 1'000 || config.timeout_us > 60'000'000) {
-    throw std::invalid_argument("Reassembler: timeout_us = " + std::to_string(config.timeout_us) +
-                                " outside [1000, 60000000]");
-  }
-  if (config.local_node_id > kMaxNodeId) {
-    throw std::invalid_argument("Reassembler: local_node_id = " +
-                                std::to_string(config.local_node_id) + " outside [0, 127]");
-  }
+  require_range("Reassembler", "timeout_us", static_cast<std::int64_t>(config.timeout_us), 1'000,
+                60'000'000);
+  require_range("Reassembler", "local_node_id", std::int64_t{config.local_node_id}, 0, kMaxNodeId);
 }
 
 RxStatus Reassembler::reject(RxStatus status) noexcept {

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/config_error.hpp"
 #include "dds/clock.hpp"
 #include "rt/clock.hpp"
 
@@ -129,18 +130,17 @@ dds::BusConfig DdsOptions::bus() const {
 void DdsOptions::validate() const {
   const dds::BusConfig c = bus();
   if (c.security) dds::check_security(*c.security, c.domain_id, c.topic_prefix, topic_use);
-  if (telemetry_decimation < 1 || telemetry_decimation > 1'000'000) {
-    throw std::invalid_argument("--telemetry-decimation " + std::to_string(telemetry_decimation) +
-                                " out of range [1, 1000000]");
-  }
+  require_range("DdsOptions", "--telemetry-decimation", std::int64_t{telemetry_decimation}, 1,
+                1'000'000);
   if (!(status_rate_hz >= 3.0 && status_rate_hz <= 1000.0)) {
-    throw std::invalid_argument("BenchStatus rate " + std::to_string(status_rate_hz) +
-                                " Hz out of range [3, 1000] (at least 3 per 1 s lease)");
+    throw ConfigError({"DdsOptions", "BenchStatus rate", -1, value_text(status_rate_hz),
+                       "[3, 1000] (at least 3 per 1 s lease)", "Hz"});
   }
   if (queue_capacity < 16 || queue_capacity > (1u << 20) ||
       (queue_capacity & (queue_capacity - 1)) != 0) {
-    throw std::invalid_argument("--telemetry-queue " + std::to_string(queue_capacity) +
-                                " is not a power of two in [16, 1048576]");
+    throw ConfigError({"DdsOptions", "--telemetry-queue", -1,
+                       value_text(static_cast<std::int64_t>(queue_capacity)),
+                       "a power of two in [16, 1048576]", ""});
   }
   reference_limits.validate();  // names the field, its value and the range
 }

@@ -11,9 +11,9 @@
 
 #include "dds/cli.hpp"
 #include "dds/clock.hpp"
-#include "dds/stop_signal.hpp"
 #include "dds/topics.hpp"
 #include "rt/clock.hpp"
+#include "rt/stop_signals.hpp"
 #include "test_samples.hpp"
 
 namespace {
@@ -41,7 +41,7 @@ std::int64_t add_ns(timespec& ts, std::int64_t ns) {
   return total;
 }
 
-int run(const Options& o) {
+int run(const Options& o, rt::StopSignals& stop) {
   dds::TopicUse use{.publish = {"Telemetry"}, .subscribe = {}};
   if (o.truth) use.publish.push_back("PlantTruth");
   if (o.status_hz > 0.0) use.publish.push_back("BenchStatus");
@@ -82,7 +82,7 @@ int run(const Options& o) {
   clock_gettime(CLOCK_MONOTONIC, &next);
   const std::int64_t start_ns = rt::monotonic_now_ns();
   std::uint64_t k = 0;
-  for (; !dds::stop_requested() && (count_limit == 0 || k < count_limit); ++k) {
+  for (; !stop.requested() && (count_limit == 0 || k < count_limit); ++k) {
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
     add_ns(next, period_ns);
     const std::int64_t stamp = rt::monotonic_now_ns();
@@ -132,9 +132,9 @@ int main(int argc, char** argv) {
   app.add_option("--linger-ms", o.linger_ms, "stay alive this long after the last sample")
       ->check(CLI::Range(0, 60000));
   CLI11_PARSE(app, argc, argv);
-  dds::install_stop_handler();
+  rt::StopSignals stop;  // before any thread (DDS starts its own)
   try {
-    return run(o);
+    return run(o, stop);
   } catch (const std::exception& e) {
     std::cerr << "adrc-test-publisher: " << e.what() << "\n";
     return 2;

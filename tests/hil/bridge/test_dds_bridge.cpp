@@ -217,13 +217,13 @@ TEST(DdsBridge, OptionsOutOfRangeAreRefusedWithTheirValue) {
   };
   DdsOptions d = o;
   d.telemetry_decimation = 0;
-  refuses(d, "--telemetry-decimation 0");
+  refuses(d, "--telemetry-decimation = 0");
   d = o;
   d.status_rate_hz = 2.0;
   refuses(d, "BenchStatus rate");
   d = o;
   d.queue_capacity = 1000;
-  refuses(d, "--telemetry-queue 1000");
+  refuses(d, "--telemetry-queue = 1000");
   d = o;
   d.reference_limits.max_tilt_rad = 0.0;
   refuses(d, "max_tilt_rad");
@@ -232,7 +232,7 @@ TEST(DdsBridge, OptionsOutOfRangeAreRefusedWithTheirValue) {
   refuses(d, "unit_tolerance");
   d = o;
   d.domain = 231;
-  refuses(d, "domain id 231");
+  refuses(d, "domain id = 231");
   d = o;
   d.topic_prefix = "bad prefix";
   refuses(d, "bad prefix");

@@ -69,8 +69,8 @@ TEST_F(HilDdsUsage, BadDdsOptionsAreRefusedWithTheirValue) {
     std::string text;
   };
   const std::vector<Case> cases = {
-      {{"--telemetry-queue", "1000"}, "--telemetry-queue 1000"},
-      {{"--telemetry-queue", "8"}, "--telemetry-queue 8"},
+      {{"--telemetry-queue", "1000"}, "--telemetry-queue = 1000"},
+      {{"--telemetry-queue", "8"}, "--telemetry-queue = 8"},
       {{"--topic-prefix", "bad prefix"}, "bad prefix"},
   };
   for (const std::string& exe : kPrograms) {
