@@ -92,89 +92,89 @@ struct RtThread::State {
 
 namespace {
 
+// Each of these applies one setting to the calling thread (the new one) and reports it in `f`.
+void pin_to_cpu(int cpu, RtFeatureStatus& f) {
+  f.what = "CPU " + std::to_string(cpu);
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(static_cast<std::size_t>(cpu), &set);
+  const int rc = pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
+  if (rc == 0) {
+    f.outcome = RtOutcome::kGranted;
+  } else {
+    set_refused(f, "pthread_setaffinity_np", rc);
+  }
+}
+
+void set_fifo_priority(int priority, RtFeatureStatus& f) {
+  f.what = "SCHED_FIFO priority " + std::to_string(priority);
+  sched_param sp{};
+  sp.sched_priority = priority;
+  const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+  if (rc == 0) {
+    f.outcome = RtOutcome::kGranted;
+  } else {
+    set_refused(f, "pthread_setschedparam", rc);  // the thread stays SCHED_OTHER
+  }
+}
+
+void lock_memory(RtFeatureStatus& f) {
+  f.what = "mlockall(MCL_CURRENT|MCL_FUTURE)";
+  const MemoryLockResult m = lock_process_memory_once();
+  f.outcome = m.outcome;
+  f.error = m.error;
+  if (m.outcome == RtOutcome::kRefused) {
+    f.reason = errno_text("mlockall", m.error) + ", attempted once per process";
+  } else if (m.outcome == RtOutcome::kUnavailable) {
+    f.reason = "not attempted in a sanitizer build";
+  }
+}
+
+void prefault_stack(std::size_t stack_bytes, RtFeatureStatus& f) {
+  const std::size_t bytes = prefault_bytes(round_up_to_page(stack_bytes));
+  f.what = "stack prefault " + std::to_string(bytes / 1024) + " KiB";
+  touch_stack(bytes);
+  f.outcome = RtOutcome::kGranted;
+}
+
+// Returns the /dev/cpu_dma_latency descriptor to hold while running, or -1.
+int hold_dma_latency_zero(RtFeatureStatus& f) {
+  f.what = std::string(kDmaLatencyPath) + " = 0";
+  const int fd = open(kDmaLatencyPath, O_WRONLY | O_CLOEXEC);
+  if (fd < 0) {
+    const int err = errno;
+    if (err == ENOENT) {
+      f.outcome = RtOutcome::kUnavailable;
+      f.error = err;
+      f.reason = errno_text("open", err);
+    } else {
+      set_refused(f, "open", err);
+    }
+    return -1;
+  }
+  const std::int32_t zero = 0;  // the kernel holds the request while the file is open
+  if (write(fd, &zero, sizeof(zero)) != static_cast<ssize_t>(sizeof(zero))) {
+    set_refused(f, "write", errno);
+    close(fd);
+    return -1;
+  }
+  f.outcome = RtOutcome::kGranted;
+  return fd;
+}
+
 // Runs on the new thread: every setting applies to the calling thread. Returns the
 // /dev/cpu_dma_latency descriptor to hold while running, or -1.
 int apply_setup(const RtThreadConfig& c, RtSetupReport& r) {
   r.thread_name = c.name;
   pthread_setname_np(pthread_self(), c.name.c_str());  // cosmetic: a failure is not reported
-
-  if (c.cpu) {
-    RtFeatureStatus& f = r[RtFeature::kCpuAffinity];
-    f.what = "CPU " + std::to_string(*c.cpu);
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(static_cast<std::size_t>(*c.cpu), &set);
-    const int rc = pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
-    if (rc == 0) {
-      f.outcome = RtOutcome::kGranted;
-    } else {
-      set_refused(f, "pthread_setaffinity_np", rc);
-    }
-  }
-
-  if (c.priority > 0) {
-    RtFeatureStatus& f = r[RtFeature::kSchedFifo];
-    f.what = "SCHED_FIFO priority " + std::to_string(c.priority);
-    sched_param sp{};
-    sp.sched_priority = c.priority;
-    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-    if (rc == 0) {
-      f.outcome = RtOutcome::kGranted;
-    } else {
-      set_refused(f, "pthread_setschedparam", rc);  // the thread stays SCHED_OTHER
-    }
-  }
+  if (c.cpu) pin_to_cpu(*c.cpu, r[RtFeature::kCpuAffinity]);
+  if (c.priority > 0) set_fifo_priority(c.priority, r[RtFeature::kSchedFifo]);
   sched_param now{};
   pthread_getschedparam(pthread_self(), &r.policy, &now);
   r.priority = now.sched_priority;
-
-  if (c.lock_memory) {
-    RtFeatureStatus& f = r[RtFeature::kLockMemory];
-    f.what = "mlockall(MCL_CURRENT|MCL_FUTURE)";
-    const MemoryLockResult m = lock_process_memory_once();
-    f.outcome = m.outcome;
-    f.error = m.error;
-    if (m.outcome == RtOutcome::kRefused) {
-      f.reason = errno_text("mlockall", m.error) + ", attempted once per process";
-    } else if (m.outcome == RtOutcome::kUnavailable) {
-      f.reason = "not attempted in a sanitizer build";
-    }
-  }
-
-  if (c.prefault_stack) {
-    RtFeatureStatus& f = r[RtFeature::kPrefaultStack];
-    const std::size_t bytes = prefault_bytes(round_up_to_page(c.stack_bytes));
-    f.what = "stack prefault " + std::to_string(bytes / 1024) + " KiB";
-    touch_stack(bytes);
-    f.outcome = RtOutcome::kGranted;
-  }
-
-  int dma_fd = -1;
-  if (c.dma_latency_zero) {
-    RtFeatureStatus& f = r[RtFeature::kDmaLatency];
-    f.what = std::string(kDmaLatencyPath) + " = 0";
-    dma_fd = open(kDmaLatencyPath, O_WRONLY | O_CLOEXEC);
-    if (dma_fd < 0) {
-      const int err = errno;
-      if (err == ENOENT) {
-        f.outcome = RtOutcome::kUnavailable;
-        f.error = err;
-        f.reason = errno_text("open", err);
-      } else {
-        set_refused(f, "open", err);
-      }
-    } else {
-      const std::int32_t zero = 0;  // the kernel holds the request while the file is open
-      if (write(dma_fd, &zero, sizeof(zero)) == static_cast<ssize_t>(sizeof(zero))) {
-        f.outcome = RtOutcome::kGranted;
-      } else {
-        set_refused(f, "write", errno);
-        close(dma_fd);
-        dma_fd = -1;
-      }
-    }
-  }
-  return dma_fd;
+  if (c.lock_memory) lock_memory(r[RtFeature::kLockMemory]);
+  if (c.prefault_stack) prefault_stack(c.stack_bytes, r[RtFeature::kPrefaultStack]);
+  return c.dma_latency_zero ? hold_dma_latency_zero(r[RtFeature::kDmaLatency]) : -1;
 }
 
 void print_to_stderr(const RtSetupReport& r) {
