@@ -4,6 +4,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 add_library(sim STATIC
   criteria.cpp
+  format_g9.cpp
   log_row.cpp
   metrics.cpp
   scenario.cpp
