@@ -6,6 +6,7 @@ add_library(control STATIC
   bounded_law.cpp
   eso.cpp
   mixer.cpp
+  motor_model.cpp
   param_checks.cpp
   reference_generator.cpp
 )

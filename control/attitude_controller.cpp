@@ -2,6 +2,7 @@
 #include "control/attitude_controller.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "control/attitude_error.hpp"
 
@@ -10,12 +11,18 @@ namespace {
 
 constexpr const char* kOwner = "AttitudeControllerParams";
 
+// The ESO gets the motors' lag when the controller drives motors whose nominal lag is not 0.
+bool uses_motor_model(const AttitudeControllerParams& p) {
+  return p.actuation == ActuationKind::esc && p.mixer.motor.tau_motor_s > 0.0;
+}
+
 EsoParams eso_params(const AttitudeControllerParams& p) {
   EsoParams e;
   e.inertia_kg_m2 = p.inertia_kg_m2;
   e.gains = p.eso_gains;
   e.period_s = p.period_s;
   e.discretisation = p.eso_discretisation;
+  e.input_tau_s = uses_motor_model(p) ? p.mixer.motor.tau_motor_s : 0.0;
   return e;
 }
 
@@ -62,6 +69,11 @@ AttitudeController::AttitudeController(const AttitudeControllerParams& params)
       law_(params.law),
       mixer_(params.mixer),
       thrust_N_(params.thrust_N) {
+  if (uses_motor_model(params_)) {
+    motors_.emplace(params_.mixer, params_.period_s);
+    lead_s_ = params_.mixer.motor.tau_motor_s * params_.inertia_kg_m2;
+    l1_ = params_.eso_gains.l1_1_s2;
+  }
   reset();
 }
 
@@ -72,6 +84,7 @@ void AttitudeController::reset() noexcept {
   started_ = false;
   last_index_ = 0;
   last_w_e_B_.setZero();
+  measured_.fill(false);
   last_ = ControllerOutput{};
   fill_reference(last_);
   counters_ = ControllerCounters{};
@@ -79,6 +92,38 @@ void AttitudeController::reset() noexcept {
 
 ProfileStatus AttitudeController::set_reference_profile(const ReferenceProfile& profile) noexcept {
   return reference_.set_profile(profile);
+}
+
+MotorSpeedStatus AttitudeController::correct_motor_speed(std::size_t esc_index,
+                                                         double speed_rad_s) noexcept {
+  MotorSpeedStatus status = MotorSpeedStatus::accepted;
+  if (!motors_) {
+    status = MotorSpeedStatus::no_motor_model;
+  } else if (esc_index >= measured_.size()) {
+    status = MotorSpeedStatus::bad_index;
+  } else if (!std::isfinite(speed_rad_s)) {
+    status = MotorSpeedStatus::not_finite;
+  }
+  if (status != MotorSpeedStatus::accepted) {
+    ++counters_.rejected_motor_speeds;
+    return status;
+  }
+  const double w_max = params_.mixer.motor.w_max_rad_s;
+  ++counters_.motor_speed_corrections;
+  if (speed_rad_s < 0.0 || speed_rad_s > w_max) {
+    ++counters_.clamped_motor_speeds;
+    status = MotorSpeedStatus::clamped;
+  }
+  measured_speed_rad_s_[esc_index] = speed_rad_s;  // MotorModel::set_speed clamps
+  measured_[esc_index] = true;
+  return status;
+}
+
+void AttitudeController::apply_measured_speeds() noexcept {
+  for (std::size_t i = 0; i < measured_.size(); ++i) {
+    if (measured_[i]) motors_->set_speed(i, measured_speed_rad_s_[i]);
+    measured_[i] = false;
+  }
 }
 
 bool AttitudeController::set_thrust_N(double thrust_N) noexcept {
@@ -108,7 +153,15 @@ ControllerOutput AttitudeController::step(std::uint64_t step_index, const Quat& 
     // The ESO and the reference move on to now; u and w_e were held (ZOH) since the last step.
     const std::uint64_t gap = step_index - last_index_;
     const std::uint64_t n = std::min<std::uint64_t>(gap, params_.max_catch_up_periods);
-    for (std::uint64_t i = 0; i < n; ++i) eso_.update(last_w_e_B_, last_.torque_applied_B_Nm);
+    if (motors_) {
+      for (std::uint64_t i = 0; i < n; ++i) {
+        eso_.update(last_w_e_B_, motors_->period_torque(last_.torque_applied_B_Nm));
+        motors_->advance();
+      }
+      apply_measured_speeds();
+    } else {
+      for (std::uint64_t i = 0; i < n; ++i) eso_.update(last_w_e_B_, last_.torque_applied_B_Nm);
+    }
     reference_.advance(n);
     last_index_ = step_index;
     if (n < gap) {
@@ -125,6 +178,10 @@ ControllerOutput AttitudeController::step(std::uint64_t step_index, const Quat& 
     out.step_index = step_index;
     out.status = StepStatus::measurement_rejected;
     fill_reference(out);
+    if (motors_ && started_) {
+      out.motor_speed_est_rad_s = motors_->speed_rad_s();
+      out.torque_delivered_B_Nm = motors_->torque_B_Nm();
+    }
     if (started_) last_ = out;
     return out;
   }
@@ -135,7 +192,8 @@ ControllerOutput AttitudeController::step(std::uint64_t step_index, const Quat& 
   out.status = status;
   fill_reference(out);
   const AttitudeError e = attitude_error(out.q_WD, out.w_d_D, q_WB, w_WB_B);
-  if (!started_) {
+  const bool starting = !started_;
+  if (starting) {
     started_ = true;
     last_index_ = step_index;
     eso_.reset(e.w_e_B);
@@ -146,7 +204,14 @@ ControllerOutput AttitudeController::step(std::uint64_t step_index, const Quat& 
   out.w_e_hat_B = eso_.w_e_hat_B();
   out.xi_hat_Nm = eso_.xi_hat_Nm();
   out.eta2_rad_s3 = eso_.eta2_rad_s3();
-  out.torque_cmd_B_Nm = law_.torque_B_Nm(out.xi_hat_Nm, e.w_e_B, quat_vec(e.q_DB));
+  out.feedforward_B_Nm = out.xi_hat_Nm;
+  if (motors_) {
+    // The motors deliver lag(Gamma): command xi_hat + tau d(xi_hat)/dt so that they deliver
+    // xi_hat. d(eta1)/dt = eta2 + L1 (w_e - w_e_hat) is eq (8)'s second row.
+    const Vec3 d_eta1 = out.eta2_rad_s3 + l1_.cwiseProduct(e.w_e_B - out.w_e_hat_B);
+    out.feedforward_B_Nm += lead_s_.cwiseProduct(d_eta1);
+  }
+  out.torque_cmd_B_Nm = law_.torque_B_Nm(out.feedforward_B_Nm, e.w_e_B, quat_vec(e.q_DB));
   out.thrust_cmd_N = thrust_N_;
 
   if (params_.actuation == ActuationKind::esc) {
@@ -158,8 +223,20 @@ ControllerOutput AttitudeController::step(std::uint64_t step_index, const Quat& 
     out.esc_raw = m.esc_raw;
     out.saturation = m.saturation;
     if (m.saturation.any()) ++counters_.mixer_saturated_steps;
+    out.torque_delivered_B_Nm = out.torque_applied_B_Nm;
+    if (motors_) {
+      if (starting) {
+        motors_->start(m.esc_raw);  // at the steady state of the first command
+        apply_measured_speeds();
+      } else {
+        motors_->set_command(m.esc_raw);
+      }
+      out.motor_speed_est_rad_s = motors_->speed_rad_s();
+      out.torque_delivered_B_Nm = motors_->torque_B_Nm();
+    }
   } else {
     out.torque_applied_B_Nm = out.torque_cmd_B_Nm;
+    out.torque_delivered_B_Nm = out.torque_applied_B_Nm;
     out.thrust_applied_N = thrust_N_;
   }
 

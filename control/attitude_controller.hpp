@@ -5,8 +5,11 @@
 //     -> ESO estimate x(k): w_e_hat, xi_hat, eta2   (eso.hpp, eq 8)
 //     -> bounded torque, eq (10)                    (bounded_law.hpp)
 //     -> actuation: `torque` (sent as is) or `esc` (mixer.hpp: RawCommand values)
-//   and, at the start of the next step, the ESO moves on with w_e(k) and the torque actually
-//   applied over the period (the allocated one in `esc` mode, from the rounded commands).
+//   and, at the start of the next step, the ESO moves on with w_e(k) and the torque applied over
+//   the period: in `torque` mode the law's; in `esc` mode the torque the nominal motors deliver
+//   under the rounded commands (motor_model.hpp: per motor, first-order lag tau_motor_s of the
+//   mixer's MotorParams; with tau_motor_s = 0 the allocated torque, as if the motors had no lag).
+//   A measured motor speed (esc.Status) corrects that estimate (correct_motor_speed).
 //
 // Lifecycle: construction validates and allocates (throws std::invalid_argument); step(),
 // the setters and reset() are noexcept and allocation free (RT-safe). One thread at a time.
@@ -19,6 +22,7 @@
 #include "control/bounded_law.hpp"
 #include "control/eso.hpp"
 #include "control/mixer.hpp"
+#include "control/motor_model.hpp"
 #include "control/paper_constants.hpp"
 #include "control/reference_generator.hpp"
 
@@ -26,7 +30,15 @@ namespace adrc::control {
 
 enum class ActuationKind : std::uint8_t {
   torque,  // torque_cmd goes out as is (a torque-controlled plant)
-  esc,     // the mixer turns it into RawCommand values; the ESO is fed the allocated torque
+  esc,     // the mixer turns it into RawCommand values; the ESO is fed the motors' torque
+};
+
+enum class MotorSpeedStatus : std::uint8_t {
+  accepted,
+  clamped,         // outside [0, w_max] of the nominal motors: used clamped, counted
+  bad_index,       // esc_index > 3: ignored
+  not_finite,      // ignored
+  no_motor_model,  // `torque` mode, or tau_motor_s = 0: nothing to correct, ignored
 };
 
 enum class StepStatus : std::uint8_t {
@@ -36,6 +48,9 @@ enum class StepStatus : std::uint8_t {
   step_index_not_increasing,  // step_index <= the previous one: nothing done, last output returned
 };
 
+// The nominal model is inertia_kg_m2 (J of eqs 6-8) and, in `esc` mode, the mixer's vehicle:
+// geometry, and motors with their speed range [0, w_max] and time constant tau_motor_s, which
+// the ESO's input model uses (0: no lag modelled).
 struct AttitudeControllerParams {
   double period_s = 1e-3;                       // control period (0, 1] [s]
   Vec3 inertia_kg_m2 = paper::inertia_kg_m2();  // nominal J (diagonal) [kg m^2]
@@ -72,12 +87,19 @@ struct ControllerOutput {
   Vec3 eta2_rad_s3 = Vec3::Zero();
   // Law, eq (10), and actuation.
   Vec3 torque_cmd_B_Nm = Vec3::Zero();      // law output, |.| <= M2 <= Gamma_bar
-  Vec3 torque_applied_B_Nm = Vec3::Zero();  // what goes to the vehicle (fed to the ESO)
+  Vec3 torque_applied_B_Nm = Vec3::Zero();  // what goes to the vehicle (steady state in `esc`)
+  // What the ESO takes the actuators to deliver now, at t_s: torque_applied_B_Nm, or with the
+  // motor model the torque of the estimated motor speeds.
+  Vec3 torque_delivered_B_Nm = Vec3::Zero();
+  // The law's feed-forward in place of xi_hat of eq (10): xi_hat, or with the motor model
+  // xi_hat + tau d(xi_hat)/dt (the lead that the motor lag takes back; docs/control.md).
+  Vec3 feedforward_B_Nm = Vec3::Zero();
   double thrust_cmd_N = 0.0;
   double thrust_applied_N = 0.0;
   std::array<double, 4> motor_thrust_N{};  // `esc` only (zeros in `torque` mode)
   std::array<double, 4> motor_u{};         // idem
   std::array<int, 4> esc_raw{};            // idem: RawCommand values 0..8191
+  std::array<double, 4> motor_speed_est_rad_s{};  // motor model only: the speeds at t_s
   MixerSaturation saturation;              // idem
 };
 
@@ -87,6 +109,9 @@ struct ControllerCounters {
   std::uint64_t non_increasing_step_indices = 0;
   std::uint64_t clamped_gaps = 0;
   std::uint64_t mixer_saturated_steps = 0;  // `esc`: any desaturation flag set
+  std::uint64_t motor_speed_corrections = 0;  // measured speeds taken (clamped ones included)
+  std::uint64_t clamped_motor_speeds = 0;
+  std::uint64_t rejected_motor_speeds = 0;  // bad index, not finite, or no motor model
 };
 
 class AttitudeController {
@@ -102,6 +127,11 @@ class AttitudeController {
   // New reference profile from the current time on (rejected if invalid). RT-safe.
   ProfileStatus set_reference_profile(const ReferenceProfile& profile) noexcept;
 
+  // A measured speed of motor esc_index [rad/s] (esc.Status rpm, converted by the caller), taken
+  // as its speed at the time of the next step(): it replaces the motor model's estimate there.
+  // Clamped to [0, w_max]; rejected, and counted, as the status says. RT-safe.
+  MotorSpeedStatus correct_motor_speed(std::size_t esc_index, double speed_rad_s) noexcept;
+
   // Collective thrust for `esc`, in [0, 4 f_max]; false (and unchanged) otherwise. RT-safe.
   bool set_thrust_N(double thrust_N) noexcept;
 
@@ -115,12 +145,18 @@ class AttitudeController {
 
  private:
   void fill_reference(ControllerOutput& out) const noexcept;
+  void apply_measured_speeds() noexcept;
 
   AttitudeControllerParams params_;
   ReferenceGenerator reference_;
   Eso eso_;
   BoundedLaw law_;
   Mixer mixer_;
+  std::optional<MotorModel> motors_;  // `esc` with tau_motor_s > 0
+  Vec3 lead_s_ = Vec3::Zero();        // tau J [kg m^2 s]: d(eta1)/dt -> the law's lead
+  Vec3 l1_ = Vec3::Zero();            // L1 of eq (8) [1/s^2], for d(eta1)/dt
+  std::array<double, 4> measured_speed_rad_s_{};
+  std::array<bool, 4> measured_{};
   double thrust_N_;
   bool started_ = false;
   std::uint64_t last_index_ = 0;

@@ -9,6 +9,11 @@
 
 namespace adrc::control {
 
+namespace {
+constexpr double kMinInputTauS = 1e-4;
+constexpr double kMaxInputTauS = 10.0;
+}  // namespace
+
 EsoGains EsoGains::paper() noexcept {
   EsoGains g;
   g.l2_1_s = Vec3::Constant(paper::kEsoL2_1_s);
@@ -44,6 +49,9 @@ void EsoParams::validate() const {
   throw_if("EsoGains", gains.first_violation());
   throw_if(kOwner, check_positive("period_s", period_s));
   throw_if(kOwner, check_in_range("period_s", period_s, 0.0, 1.0, "(0, 1] s"));
+  if (!(input_tau_s == 0.0 || (input_tau_s >= kMinInputTauS && input_tau_s <= kMaxInputTauS))) {
+    throw_violation(kOwner, Violation{"input_tau_s", -1, input_tau_s, "0 or [1e-4, 10] s"});
+  }
   if (discretisation != EsoDiscretisation::zoh_exact &&
       discretisation != EsoDiscretisation::forward_euler) {
     throw_violation(kOwner, Violation{"discretisation", -1, static_cast<double>(discretisation),
@@ -58,7 +66,7 @@ Mat3 eso_observer_matrix(double l2, double l1, double l0) noexcept {
 }
 
 EsoAxisModel eso_discretise_axis(double l2, double l1, double l0, double period_s,
-                                 EsoDiscretisation method) {
+                                 EsoDiscretisation method, double input_tau_s) {
   const Mat3 f = eso_observer_matrix(l2, l1, l0);
   const Vec3 b(1.0, 0.0, 0.0);
   const Vec3 l(l2, l1, l0);
@@ -67,6 +75,10 @@ EsoAxisModel eso_discretise_axis(double l2, double l1, double l0, double period_
     m.phi = Mat3::Identity() + period_s * f;
     m.gamma_u = period_s * b;
     m.gamma_y = period_s * l;
+    if (input_tau_s > 0.0) {  // Euler takes every mode at its value at the period's start
+      m.gamma_u1 = m.gamma_u;
+      m.gamma_u2 = m.gamma_u;
+    }
     return m;
   }
   // Balanced first: with x = D z, D = diag(1, w, w^2), w = L0^(1/3) (the observer's bandwidth),
@@ -84,6 +96,18 @@ EsoAxisModel eso_discretise_axis(double l2, double l1, double l0, double period_
   m.phi = d.asDiagonal() * e.topLeftCorner<3, 3>() * d_inv.asDiagonal();
   m.gamma_u = d.cwiseProduct(e.block<3, 1>(0, 3));
   m.gamma_y = d.cwiseProduct(e.block<3, 1>(0, 4));
+  if (input_tau_s > 0.0) {
+    // The two decaying modes as states of their own, v_j' = -j v_j / tau, each driving B.
+    Eigen::Matrix<double, 5, 5> modes = Eigen::Matrix<double, 5, 5>::Zero();
+    modes.topLeftCorner<3, 3>() = aug.topLeftCorner<3, 3>();
+    modes.block<3, 1>(0, 3) = aug.block<3, 1>(0, 3);
+    modes.block<3, 1>(0, 4) = aug.block<3, 1>(0, 3);
+    modes(3, 3) = -period_s / input_tau_s;
+    modes(4, 4) = -2.0 * period_s / input_tau_s;
+    const Eigen::Matrix<double, 5, 5> em = modes.exp();
+    m.gamma_u1 = d.cwiseProduct(em.block<3, 1>(0, 3));
+    m.gamma_u2 = d.cwiseProduct(em.block<3, 1>(0, 4));
+  }
   return m;
 }
 
@@ -92,7 +116,8 @@ Eso::Eso(const EsoParams& params)
   for (int i = 0; i < 3; ++i) {
     EsoAxisModel& m = axes_[static_cast<std::size_t>(i)];
     m = eso_discretise_axis(params.gains.l2_1_s(i), params.gains.l1_1_s2(i),
-                            params.gains.l0_1_s3(i), params.period_s, params.discretisation);
+                            params.gains.l0_1_s3(i), params.period_s, params.discretisation,
+                            params.input_tau_s);
     const double r = Eigen::EigenSolver<Mat3>(m.phi, false).eigenvalues().cwiseAbs().maxCoeff();
     spectral_radius_ = std::max(spectral_radius_, r);
   }
@@ -109,6 +134,21 @@ bool Eso::update(const Vec3& w_e_B, const Vec3& torque_applied_B_Nm) noexcept {
     const EsoAxisModel& m = axes_[static_cast<std::size_t>(i)];
     const double u = torque_applied_B_Nm(i) / inertia_(i);
     state_.col(i) = m.phi * state_.col(i) + m.gamma_u * u + m.gamma_y * w_e_B(i);
+  }
+  return true;
+}
+
+bool Eso::update(const Vec3& w_e_B, const EsoTorqueModes& torque) noexcept {
+  if (!w_e_B.allFinite() || !torque.held_B_Nm.allFinite() || !torque.decay1_B_Nm.allFinite() ||
+      !torque.decay2_B_Nm.allFinite()) {
+    return false;
+  }
+  for (int i = 0; i < 3; ++i) {
+    const EsoAxisModel& m = axes_[static_cast<std::size_t>(i)];
+    const double j_inv = 1.0 / inertia_(i);
+    state_.col(i) = m.phi * state_.col(i) + m.gamma_u * (torque.held_B_Nm(i) * j_inv) +
+                    m.gamma_u1 * (torque.decay1_B_Nm(i) * j_inv) +
+                    m.gamma_u2 * (torque.decay2_B_Nm(i) * j_inv) + m.gamma_y * w_e_B(i);
   }
   return true;
 }

@@ -15,6 +15,14 @@
 // it once |1 + p T| > 1. The paper's gains put a pole at -783 rad/s, so Euler needs T < 2.55 ms
 // (above 392 Hz). At step k the estimate x(k) is the one available before the law runs (it has seen
 // y and u up to k - 1); update(y(k), u(k)) then moves it to k + 1. See docs/control.md.
+//
+// INPUT THROUGH MOTORS (input_tau_s > 0): the torque the nominal motors deliver over a period is
+// not held but Gamma(s) = G0 + G1 e^{-s/tau} + G2 e^{-2 s/tau}, 0 <= s < T (motor_model.hpp: a
+// first-order speed lag under a held command, thrust k_f w^2). Its exact response is
+//   x(k+1) = Phi x(k) + Gamma_u G0/J + Gamma_u1 G1/J + Gamma_u2 G2/J + Gamma_y y(k),
+//   Gamma_uj = integral_0^T exp(F (T - s)) B e^{-j s/tau} ds,
+// read off one 7x7 exponential of eq (8) augmented with the two decaying modes. Phi, Gamma_u and
+// Gamma_y are the ones above (the same bits as with a held input).
 #pragma once
 
 #include <array>
@@ -40,6 +48,14 @@ struct EsoGains {
   std::optional<Violation> first_violation() const noexcept;
 };
 
+// The torque over one period [0, T] as three modes (what the nominal motors deliver, see above):
+// Gamma(s) = held + decay1 e^{-s/tau} + decay2 e^{-2 s/tau}, tau = EsoParams::input_tau_s [N m].
+struct EsoTorqueModes {
+  Vec3 held_B_Nm = Vec3::Zero();
+  Vec3 decay1_B_Nm = Vec3::Zero();
+  Vec3 decay2_B_Nm = Vec3::Zero();
+};
+
 enum class EsoDiscretisation : std::uint8_t {
   zoh_exact,      // the default: exact solution of eq (8) under ZOH inputs
   forward_euler,  // x(k+1) = x(k) + T (F x + B u + L y); for comparison only
@@ -50,6 +66,9 @@ struct EsoParams {
   EsoGains gains = EsoGains::paper();
   double period_s = 1e-3;  // T, (0, 1] [s]
   EsoDiscretisation discretisation = EsoDiscretisation::zoh_exact;
+  // Time constant of the input's decaying modes (the nominal motor lag) [s]: 0, the input is held
+  // over the period (eq 8 as the paper has it), or [1e-4, 10] for update(w_e, EsoTorqueModes).
+  double input_tau_s = 0.0;
 
   // Throws std::invalid_argument naming the field, its value and the allowed range.
   void validate() const;
@@ -60,14 +79,18 @@ struct EsoAxisModel {
   Mat3 phi = Mat3::Identity();
   Vec3 gamma_u = Vec3::Zero();
   Vec3 gamma_y = Vec3::Zero();
+  // Responses to the decaying modes e^{-s/tau}, e^{-2 s/tau} of the input (zero if tau = 0).
+  Vec3 gamma_u1 = Vec3::Zero();
+  Vec3 gamma_u2 = Vec3::Zero();
 };
 
 // F = A - L C of one axis (the continuous observer matrix). RT-safe.
 Mat3 eso_observer_matrix(double l2, double l1, double l0) noexcept;
 
-// Discretises one axis (matrix exponential for zoh_exact). Not RT-safe (construction time).
+// Discretises one axis (matrix exponential for zoh_exact); input_tau_s > 0 adds gamma_u1 and
+// gamma_u2. Not RT-safe (construction time).
 EsoAxisModel eso_discretise_axis(double l2, double l1, double l0, double period_s,
-                                 EsoDiscretisation method);
+                                 EsoDiscretisation method, double input_tau_s = 0.0);
 
 class Eso {
  public:
@@ -80,6 +103,9 @@ class Eso {
   // One period: from x(k) to x(k+1) with the measured w_e(k) and the torque applied over the
   // period. Returns false, leaving the state unchanged, if an input is not finite. RT-safe.
   bool update(const Vec3& w_e_B, const Vec3& torque_applied_B_Nm) noexcept;
+  // The same with the torque over the period given as its three modes (input_tau_s > 0; with
+  // input_tau_s = 0 the decaying modes are ignored). RT-safe.
+  bool update(const Vec3& w_e_B, const EsoTorqueModes& torque) noexcept;
 
   Vec3 w_e_hat_B() const noexcept { return state_col(0); }    // [rad/s]
   Vec3 eta1_rad_s2() const noexcept { return state_col(1); }  // xi_hat / J

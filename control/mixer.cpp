@@ -24,7 +24,11 @@ std::optional<Violation> MixerParams::first_violation() const noexcept {
   if (auto v = check_positive("motor.k_f_N_per_rad2s2", motor.k_f_N_per_rad2s2)) return v;
   if (auto v = check_positive("motor.k_m_Nm_per_rad2s2", motor.k_m_Nm_per_rad2s2)) return v;
   if (auto v = check_positive("motor.w_max_rad_s", motor.w_max_rad_s)) return v;
-  if (auto v = check_non_negative("motor.tau_motor_s", motor.tau_motor_s)) return v;
+  // 0: the motors are taken to follow their command at once (no lag modelled, eq 8 as is).
+  const double tau = motor.tau_motor_s;
+  if (!(tau == 0.0 || (tau >= kMinMotorTauS && tau <= kMaxMotorTauS))) {
+    return Violation{"motor.tau_motor_s", -1, tau, "0 (no lag modelled) or [1e-4, 10] s"};
+  }
   const auto& s = geometry.spin;
   if (s[0] != 1 && s[0] != -1) return Violation{kSpin[0], -1, double(s[0]), "+1 (CCW) or -1 (CW)"};
   if (s[1] != s[0]) {

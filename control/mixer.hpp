@@ -58,11 +58,15 @@ std::array<double, 4> motor_thrusts_from_esc_raw(const MotorParams& m,
 Wrench wrench_from_esc_raw(const QuadXGeometry& g, const MotorParams& m,
                            const std::array<int, 4>& raw) noexcept;
 
+inline constexpr double kMinMotorTauS = 1e-4;  // nominal motor time constant range [s]
+inline constexpr double kMaxMotorTauS = 10.0;
+
 struct MixerParams {
   QuadXGeometry geometry;
   MotorParams motor;
 
-  // First invalid field: arm length, k_f, k_m, w_max > 0, tau_motor >= 0, spins +1/-1 with the
+  // First invalid field: arm length, k_f, k_m, w_max > 0, tau_motor 0 (no lag modelled: the
+  // ESO is fed the commanded torque) or in [1e-4, 10] s, spins +1/-1 with the
   // diagonal motors (0 and 1, 2 and 3) turning the same way and the two diagonals opposite.
   // RT-safe.
   std::optional<Violation> first_violation() const noexcept;

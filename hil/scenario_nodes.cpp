@@ -15,6 +15,12 @@ void check_bench_rates(const sim::ScenarioConfig& s) {
         " differs from rates.control_rate_hz = " + std::to_string(s.rates.control_rate_hz) +
         "; on the bench the controller runs once per IMU sample: set both to the same rate");
   }
+  if (s.plant.actuation.esc_status_rate_hz != 0.0) {
+    throw std::invalid_argument(
+        s.source + ": actuation.esc_status_rate_hz = " +
+        std::to_string(s.plant.actuation.esc_status_rate_hz) +
+        ": the bench does not carry esc.Status to the controller yet (hil-sim only); remove it");
+  }
 }
 
 const char* actuation_name(control::ActuationKind kind) noexcept {

@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "control/attitude_error.hpp"
+#include "plant/time_grid.hpp"
 #include "plant/validate.hpp"
 
 namespace adrc::plant {
@@ -90,6 +91,15 @@ Plant::Plant(const PlantConfig& config) : config_(config), imu_(config.imu) {
   validate::in_range("integrator_step_s", config.integrator_step_s, 1e-6, 1e-2);
   if (config.actuation.thrust_N) {
     validate::in_range("actuation.thrust_N", *config.actuation.thrust_N, 0.0, 1e4);
+  }
+  const double status_hz = config.actuation.esc_status_rate_hz;
+  if (!esc && status_hz != 0.0) {
+    validate::fail("actuation.esc_status_rate_hz", validate::to_string(status_hz),
+                   "0 in torque mode: only ESCs report a speed");
+  }
+  if (esc && !(status_hz == 0.0 || (status_hz >= 1.0 && status_hz <= 1e4))) {
+    validate::fail("actuation.esc_status_rate_hz", validate::to_string(status_hz),
+                   "0 (no reports) or [1, 10000] Hz");
   }
 
   if (config.disturbances.size() > kMaxDisturbances) {
@@ -380,6 +390,21 @@ Vec3 Plant::lumped_disturbance_Nm(const Quat& q_WD, const Vec3& w_d_D, const Vec
 
 std::optional<ImuSample> Plant::poll_imu() noexcept {
   return imu_.poll(state_.t_s, state_.q_WB, state_.w_WB_B);
+}
+
+std::optional<EscStatusSample> Plant::poll_esc_status() noexcept {
+  const double rate_hz = config_.actuation.esc_status_rate_hz;
+  if (!(rate_hz > 0.0)) return std::nullopt;
+  const std::int64_t k = grid_index(state_.t_s, 1.0 / rate_hz);
+  if (k < next_esc_status_k_) return std::nullopt;
+  next_esc_status_k_ = k + 1;
+  constexpr double kRadPerSPerRpm = 2.0 * 3.14159265358979323846 / 60.0;
+  EscStatusSample s;
+  s.t_s = state_.t_s;
+  for (std::size_t i = 0; i < 4; ++i) {
+    s.speed_rad_s[i] = std::round(state_.motor_speed_rad_s[i] / kRadPerSPerRpm) * kRadPerSPerRpm;
+  }
+  return s;
 }
 
 ImuSample Plant::sample_imu() noexcept {

@@ -44,6 +44,13 @@ struct PlantState {
   double thrust_N = 0.0;                       // collective thrust T
 };
 
+// What the ESCs report (esc.Status), all four at one instant: the motor speeds as the message
+// carries them, in whole rpm (int18), converted back to rad/s.
+struct EscStatusSample {
+  double t_s = 0.0;
+  std::array<double, 4> speed_rad_s{};
+};
+
 // Torques at the current state [N m, in B]. external = sum of disturbances + gyroscopic.
 struct TorqueBreakdown {
   Vec3 commanded_B_Nm = Vec3::Zero();   // Gamma as commanded (esc: steady state of the command)
@@ -102,6 +109,9 @@ class Plant {
 
   // An IMU sample if one of its channels is due at the current time (see imu.hpp). RT-safe.
   std::optional<ImuSample> poll_imu() noexcept;
+  // Esc mode with actuation.esc_status_rate_hz > 0: the ESCs' report if one is due at the current
+  // time (instants k / rate; instants skipped by slow polling are not made up). RT-safe.
+  std::optional<EscStatusSample> poll_esc_status() noexcept;
   // A fresh IMU measurement of the current state, whatever the rate. RT-safe.
   ImuSample sample_imu() noexcept;
   const Imu& imu() const noexcept { return imu_; }
@@ -144,6 +154,7 @@ class Plant {
   TorqueBreakdown torques_;
   PlantCounters counters_;
   Imu imu_;
+  std::int64_t next_esc_status_k_ = 0;
 };
 
 }  // namespace adrc::plant

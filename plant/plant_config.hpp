@@ -25,6 +25,9 @@ struct ActuationConfig {
   // Collective thrust T in torque mode [N]; nullopt: hover, total mass * g (follows payloads).
   // In esc mode T is the sum of the motor thrusts.
   std::optional<double> thrust_N;
+  // Esc mode: how often the ESCs report their speed (uavcan.equipment.esc.Status rpm), all four
+  // at the instants k / rate; 0: they do not report [Hz], 0 or [1, 1e4].
+  double esc_status_rate_hz = 0.0;
 };
 
 struct InitialState {

@@ -325,6 +325,7 @@ Parsed read_document(YamlSource& src, const YAML::Node& root) {
   actuation.get_enum(
       "mode", mode, {{"torque", plant::ActuationMode::torque}, {"esc", plant::ActuationMode::esc}});
   actuation.get("thrust_N", p.thrust_N);
+  actuation.get("esc_status_rate_hz", s.plant.actuation.esc_status_rate_hz);
   actuation.finish();
   s.plant.actuation.mode = mode;
   s.plant.actuation.thrust_N = p.thrust_N;

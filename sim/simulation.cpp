@@ -24,6 +24,13 @@ Simulation::Simulation(const ScenarioConfig& scenario)
 const LogRow& Simulation::step() noexcept {
   // The IMU's first instant is t = 0, so imu_ holds a real sample from the first step on.
   if (const auto s = plant_.poll_imu()) imu_ = *s;
+  // The ESCs' speed report (esc.Status, if the scenario has them report) corrects the
+  // controller's motor model at this step.
+  if (const auto s = plant_.poll_esc_status()) {
+    for (std::size_t i = 0; i < s->speed_rad_s.size(); ++i) {
+      controller_.correct_motor_speed(i, s->speed_rad_s[i]);
+    }
+  }
   const control::ControllerOutput& out = controller_.step(k_, imu_.q_WB, imu_.w_WB_B_rad_s);
   if (scenario_.controller.actuation == control::ActuationKind::esc) {
     plant_.set_esc_command(out.esc_raw);
@@ -43,7 +50,7 @@ const LogRow& Simulation::step() noexcept {
   r.gamma_act_B_Nm = plant_.torques().actuator_B_Nm;
   r.tau_ext_B_Nm = plant_.torques().external_B_Nm;
   r.xi_B_Nm = plant_.lumped_disturbance_Nm(out.q_WD, out.w_d_D, out.dw_d_D, J_nominal_,
-                                           out.torque_applied_B_Nm);
+                                           out.torque_delivered_B_Nm);
   r.xi_hat_B_Nm = out.xi_hat_Nm;
   r.esc_raw = out.esc_raw;
   r.status = static_cast<int>(out.status);

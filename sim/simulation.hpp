@@ -1,10 +1,13 @@
 // The offline simulation: the controller and the plant in one process, at fixed steps, with no
 // CAN and no threads. Per control period k (t_k = k T):
 //   1. the IMU (plant model, its own rate) is polled at t_k; the controller uses the latest sample;
+//      so are the ESCs' speed reports (esc mode, actuation.esc_status_rate_hz), which correct the
+//      controller's motor model;
 //   2. the controller runs one step (reference, errors, ESO, eq (10) law, mixer in esc mode);
 //   3. its torque (torque mode) or RawCommand values (esc mode) go to the plant, zero-order held;
 //   4. the log row is filled: plant truth at t_k, controller output, the external torque and the
-//      true lumped disturbance xi of eq (7) (with the torque the ESO was fed);
+//      true lumped disturbance xi of eq (7) (with the torque the ESO takes the actuators to
+//      deliver at t_k, ControllerOutput::torque_delivered_B_Nm);
 //   5. the plant integrates one period T.
 // Construction validates and allocates (throws std::invalid_argument); step() is noexcept and
 // allocation free (RT-safe), like the controller and plant steps it calls.
