@@ -57,6 +57,10 @@ void AttitudeControllerParams::validate() const {
     throw_violation(kOwner,
                     Violation{"thrust_N", -1, thrust_N, "[0, 4 f_max] N; 4 f_max =", thrust_max});
   }
+  if (!(motor_speed_report_weight > 0.0 && motor_speed_report_weight <= 1.0)) {
+    throw_violation(kOwner, Violation{"motor_speed_report_weight", -1, motor_speed_report_weight,
+                                      "(0, 1]"});
+  }
   if (max_catch_up_periods < 1) {
     throw_violation(kOwner, Violation{"max_catch_up_periods", -1, 0.0, ">= 1"});
   }
@@ -85,6 +89,7 @@ void AttitudeController::reset() noexcept {
   last_index_ = 0;
   last_w_e_B_.setZero();
   measured_.fill(false);
+  if (motors_) motors_->reset();
   last_ = ControllerOutput{};
   fill_reference(last_);
   counters_ = ControllerCounters{};
@@ -114,14 +119,16 @@ MotorSpeedStatus AttitudeController::correct_motor_speed(std::size_t esc_index,
     ++counters_.clamped_motor_speeds;
     status = MotorSpeedStatus::clamped;
   }
-  measured_speed_rad_s_[esc_index] = speed_rad_s;  // MotorModel::set_speed clamps
+  measured_speed_rad_s_[esc_index] = std::clamp(speed_rad_s, 0.0, w_max);
   measured_[esc_index] = true;
   return status;
 }
 
 void AttitudeController::apply_measured_speeds() noexcept {
   for (std::size_t i = 0; i < measured_.size(); ++i) {
-    if (measured_[i]) motors_->set_speed(i, measured_speed_rad_s_[i]);
+    if (measured_[i]) {
+      motors_->correct_gain(i, measured_speed_rad_s_[i], params_.motor_speed_report_weight);
+    }
     measured_[i] = false;
   }
 }
@@ -155,7 +162,7 @@ ControllerOutput AttitudeController::step(std::uint64_t step_index, const Quat& 
     const std::uint64_t n = std::min<std::uint64_t>(gap, params_.max_catch_up_periods);
     if (motors_) {
       for (std::uint64_t i = 0; i < n; ++i) {
-        eso_.update(last_w_e_B_, motors_->period_torque(last_.torque_applied_B_Nm));
+        eso_.update(last_w_e_B_, motors_->period_torque());
         motors_->advance();
       }
       apply_measured_speeds();
@@ -180,6 +187,7 @@ ControllerOutput AttitudeController::step(std::uint64_t step_index, const Quat& 
     fill_reference(out);
     if (motors_ && started_) {
       out.motor_speed_est_rad_s = motors_->speed_rad_s();
+      out.motor_speed_gain = motors_->speed_gain();
       out.torque_delivered_B_Nm = motors_->torque_B_Nm();
     }
     if (started_) last_ = out;
@@ -215,7 +223,8 @@ ControllerOutput AttitudeController::step(std::uint64_t step_index, const Quat& 
   out.thrust_cmd_N = thrust_N_;
 
   if (params_.actuation == ActuationKind::esc) {
-    const MixerOutput m = mixer_.mix(out.torque_cmd_B_Nm, thrust_N_);
+    const MixerOutput m = motors_ ? mixer_.mix(out.torque_cmd_B_Nm, thrust_N_, motors_->speed_gain())
+                                  : mixer_.mix(out.torque_cmd_B_Nm, thrust_N_);
     out.torque_applied_B_Nm = m.torque_achieved_B_Nm;
     out.thrust_applied_N = m.thrust_achieved_N;
     out.motor_thrust_N = m.motor_thrust_N;
@@ -232,6 +241,7 @@ ControllerOutput AttitudeController::step(std::uint64_t step_index, const Quat& 
         motors_->set_command(m.esc_raw);
       }
       out.motor_speed_est_rad_s = motors_->speed_rad_s();
+      out.motor_speed_gain = motors_->speed_gain();
       out.torque_delivered_B_Nm = motors_->torque_B_Nm();
     }
   } else {

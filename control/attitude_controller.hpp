@@ -9,7 +9,8 @@
 //   the period: in `torque` mode the law's; in `esc` mode the torque the nominal motors deliver
 //   under the rounded commands (motor_model.hpp: per motor, first-order lag tau_motor_s of the
 //   mixer's MotorParams; with tau_motor_s = 0 the allocated torque, as if the motors had no lag).
-//   A measured motor speed (esc.Status) corrects that estimate (correct_motor_speed).
+//   Measured motor speeds (esc.Status) correct each motor's command-to-speed gain, which the
+//   motor model and the mixer then share (correct_motor_speed).
 //
 // Lifecycle: construction validates and allocates (throws std::invalid_argument); step(),
 // the setters and reset() are noexcept and allocation free (RT-safe). One thread at a time.
@@ -63,6 +64,9 @@ struct AttitudeControllerParams {
   Quat q_WD_initial = quat_identity();
   ReferenceProfile reference = ReferenceProfile::paper_sinusoid();
   std::uint32_t max_catch_up_periods = 1000;  // periods propagated after a gap, >= 1
+  // `esc` with tau_motor_s > 0: how far one measured speed moves a motor's speed gain, the
+  // exponent w of g <- g (W_meas / W_model)^w, (0, 1] (motor_model.hpp).
+  double motor_speed_report_weight = 0.2;
 
   // Validates every part; throws std::invalid_argument naming the field, value and range.
   void validate() const;
@@ -100,6 +104,7 @@ struct ControllerOutput {
   std::array<double, 4> motor_u{};         // idem
   std::array<int, 4> esc_raw{};            // idem: RawCommand values 0..8191
   std::array<double, 4> motor_speed_est_rad_s{};  // motor model only: the speeds at t_s
+  std::array<double, 4> motor_speed_gain{};       // idem: measured speed / nominal (1 unmeasured)
   MixerSaturation saturation;              // idem
 };
 
@@ -128,8 +133,11 @@ class AttitudeController {
   ProfileStatus set_reference_profile(const ReferenceProfile& profile) noexcept;
 
   // A measured speed of motor esc_index [rad/s] (esc.Status rpm, converted by the caller), taken
-  // as its speed at the time of the next step(): it replaces the motor model's estimate there.
-  // Clamped to [0, w_max]; rejected, and counted, as the status says. RT-safe.
+  // as its speed at the time of the next step(). There it corrects the motor's command-to-speed
+  // gain (battery voltage, ESC calibration; motor_model.hpp), which the motor model and the
+  // mixer share from that step on; it does not overwrite the speed estimate, which would feed the
+  // ESO a torque step the motors never made (docs/control.md). Clamped to [0, w_max]; rejected,
+  // and counted, as the status says. RT-safe.
   MotorSpeedStatus correct_motor_speed(std::size_t esc_index, double speed_rad_s) noexcept;
 
   // Collective thrust for `esc`, in [0, 4 f_max]; false (and unchanged) otherwise. RT-safe.

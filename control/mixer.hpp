@@ -100,6 +100,13 @@ class Mixer {
 
   // Allocates torque_B_Nm and the collective thrust_N with the desaturation above. RT-safe.
   MixerOutput mix(const Vec3& torque_B_Nm, double thrust_N) const noexcept;
+  // The same for motors whose speed is speed_gain_i times the nominal u w_max (measured, see
+  // motor_model.hpp): u_i = sqrt(f_i / f_max) / speed_gain_i, clamped to [0, 1], and the achieved
+  // wrench of the rounded commands at those speeds. The desaturation keeps the nominal f_max
+  // (what a weaker motor cannot give is lost at its clamp, and not in the achieved torque).
+  // With every gain 1 the output is that of mix() above, bit for bit. RT-safe.
+  MixerOutput mix(const Vec3& torque_B_Nm, double thrust_N,
+                  const std::array<double, 4>& speed_gain) const noexcept;
 
   double motor_thrust_max_N() const noexcept { return f_max_N_; }
   const Eigen::Matrix4d& allocation() const noexcept { return allocation_; }  // A

@@ -12,7 +12,7 @@
 // and Gamma(s) is three modes (EsoTorqueModes), each A_tau times its motor column; the ESO
 // integrates each exactly. At the end of the period W_i(k+1) = W_target,i + d_i exp(-T/tau).
 //
-// A measured speed (esc.Status rpm) replaces the estimate of its motor (set_speed).
+// A measured speed (esc.Status rpm) corrects the model's command-to-speed gain (correct_gain).
 //
 // Life cycle: construction validates (throws std::invalid_argument); every other call is
 // noexcept, allocation free and RT-safe, O(1).
@@ -26,25 +26,34 @@
 
 namespace adrc::control {
 
+inline constexpr double kMinSpeedGain = 0.5;  // range of the measured speed gain
+inline constexpr double kMaxSpeedGain = 1.5;
+
 class MotorModel {
  public:
   // params.motor.tau_motor_s > 0 (a model without lag has nothing to do); period_s in (0, 1].
   MotorModel(const MixerParams& params, double period_s);
 
+  // Back to the state after construction: speeds 0, every speed gain 1. RT-safe.
+  void reset() noexcept;
   // The speeds at the start: every motor at the steady state of its command raw (from there on
   // the model runs open loop). RT-safe.
   void start(const std::array<int, 4>& raw) noexcept;
   // The command held from now on (RawCommand values 0..8191, as the mixer sent them). RT-safe.
   void set_command(const std::array<int, 4>& raw) noexcept;
-  // The torque of the period that starts now, as modes, the held one being `held_B_Nm` (the
-  // steady-state torque of the command, the mixer's torque_achieved_B_Nm). RT-safe.
-  EsoTorqueModes period_torque(const Vec3& held_B_Nm) const noexcept;
+  // The torque of the period that starts now, as its three modes. RT-safe.
+  EsoTorqueModes period_torque() const noexcept;
   // One period on: W <- W_target + (W - W_target) exp(-T/tau). RT-safe.
   void advance() noexcept;
 
-  // The estimate of motor i replaced by a measured speed, clamped to [0, w_max]; true if it had
-  // to be clamped. i < 4 and a finite speed are the caller's checks. RT-safe.
-  bool set_speed(std::size_t i, double speed_rad_s) noexcept;
+  // A measured speed of motor i [rad/s] at the current time corrects the motor's speed gain g_i
+  // (W_target,i = g_i u(raw_i) w_max: battery voltage, ESC calibration), not its speed, so that
+  // the torque the ESO is fed stays continuous: g_i <- g_i (W_meas / W_i)^weight, weight in
+  // (0, 1], g_i within [kMinSpeedGain, kMaxSpeedGain]; skipped below 5 % of w_max, where the
+  // ratio says little. The new target applies from the next command on. i < 4 and a finite
+  // speed are the caller's checks; returns false if skipped. RT-safe.
+  bool correct_gain(std::size_t i, double speed_rad_s, double weight) noexcept;
+  const std::array<double, 4>& speed_gain() const noexcept { return gain_; }
 
   const std::array<double, 4>& speed_rad_s() const noexcept { return speed_; }
   // Gamma = A_tau k_f W^2, the torque the nominal motors deliver now [N m]. RT-safe.
@@ -57,6 +66,7 @@ class MotorModel {
   double decay_;
   std::array<double, 4> speed_{};
   std::array<double, 4> target_{};
+  std::array<double, 4> gain_{1.0, 1.0, 1.0, 1.0};
 };
 
 }  // namespace adrc::control

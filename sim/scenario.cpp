@@ -285,6 +285,7 @@ void read_controller(MapReader m, control::AttitudeControllerParams& c) {
   read_geometry(mixer.map("geometry"), c.mixer.geometry);
   read_motor(mixer.map("motor"), c.mixer.motor);
   mixer.finish();
+  m.get("motor_speed_report_weight", c.motor_speed_report_weight);
   std::uint64_t catch_up = c.max_catch_up_periods;
   m.get("max_catch_up_periods", catch_up);
   if (catch_up > std::numeric_limits<std::uint32_t>::max()) {
