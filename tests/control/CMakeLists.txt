@@ -1,5 +1,6 @@
 # tests for control/ (all pure: label unit). One executable per class of control/.
-foreach(name quaternion attitude_error reference_generator eso bounded_law mixer attitude_controller)
+foreach(name quaternion attitude_error reference_generator eso bounded_law mixer motor_model
+             attitude_controller)
   set(exe test_control_${name})
   add_executable(${exe} test_${name}.cpp)
   target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -59,11 +59,16 @@ RunStats run(AttitudeController& c, RigidBody& body, double t_end, double settle
   return s;
 }
 
+// The closed loop here applies the steady-state wrench of the RawCommand values (no motor lag),
+// so in `esc` mode the controller's nominal motors have none either (tau_motor_s = 0: the ESO is
+// fed the allocated torque). The motor model is tested against the plant's lagged motors in
+// tests/sim/test_motor_observer.cpp.
 AttitudeControllerParams paper_params(double period_s = 1e-3,
                                       ActuationKind actuation = ActuationKind::torque) {
   AttitudeControllerParams p;  // defaults: the paper's J, ESO gains, sinusoid, eq (11) bounds
   p.period_s = period_s;
   p.actuation = actuation;
+  p.mixer.motor.tau_motor_s = 0.0;
   return p;
 }
 
@@ -198,6 +203,109 @@ TEST(AttitudeController, EscModeFeedsTheObserverTheAllocatedTorque) {
   EXPECT_GT(c.counters().mixer_saturated_steps, 100u);
 }
 
+// `esc` with the bench motors' nominal lag (20 ms): the motor model is on.
+AttitudeControllerParams motor_model_params() {
+  AttitudeControllerParams p = paper_params(1e-3, ActuationKind::esc);
+  p.mixer.motor.tau_motor_s = 0.02;
+  p.eso_gains = EsoGains::bandwidth(Vec3::Constant(60.0));
+  return p;
+}
+
+TEST(AttitudeController, EscModeFeedsTheObserverWhatTheNominalMotorsDeliver) {
+  // Given the motor model on, an ESO and a motor model fed the same sequence outside reproduce
+  // the controller's estimate bit for bit: the ESO integrates the lagged motors' torque of the
+  // commands sent, and the law is given xi_hat + tau J (eta2 + L1 (w_e - w_e_hat)).
+  const AttitudeControllerParams p = motor_model_params();
+  AttitudeController c(p);
+  EsoParams ep;
+  ep.inertia_kg_m2 = p.inertia_kg_m2;
+  ep.gains = p.eso_gains;
+  ep.period_s = p.period_s;
+  ep.input_tau_s = p.mixer.motor.tau_motor_s;
+  Eso shadow(ep);
+  MotorModel motors(p.mixer, p.period_s);
+  RigidBody body;
+  body.q_WB = quat_from_euler_rpy(0.3, -0.2, 0.1);
+  double lead_seen = 0.0;
+  for (std::uint64_t k = 0; k < 1500; ++k) {
+    const ControllerOutput out = c.step(k, body.q_WB, body.w_WB_B);
+    if (k == 0) shadow.reset(out.w_e_B);
+    ASSERT_EQ(out.xi_hat_Nm, shadow.xi_hat_Nm()) << k;
+    const Vec3 d_eta1 =
+        shadow.eta2_rad_s3() + p.eso_gains.l1_1_s2.cwiseProduct(out.w_e_B - shadow.w_e_hat_B());
+    const Vec3 ff = shadow.xi_hat_Nm() + (p.mixer.motor.tau_motor_s * p.inertia_kg_m2)
+                                             .cwiseProduct(d_eta1);
+    ASSERT_LT((out.feedforward_B_Nm - ff).norm(), 1e-18) << k;
+    lead_seen = std::max(lead_seen, (out.feedforward_B_Nm - out.xi_hat_Nm).norm());
+    if (k == 0) {
+      motors.start(out.esc_raw);
+    } else {
+      motors.set_command(out.esc_raw);
+    }
+    ASSERT_EQ(out.motor_speed_est_rad_s, motors.speed_rad_s()) << k;
+    ASSERT_LT((out.torque_delivered_B_Nm - motors.torque_B_Nm()).norm(), 1e-18) << k;
+    shadow.update(out.w_e_B, motors.period_torque());
+    motors.advance();
+    // the body gets the lagged torque (what a plant's motors would deliver)
+    const Vec3 torque = out.torque_delivered_B_Nm;
+    test::rk4_rigid_body(body, p.inertia_kg_m2, 0.0, p.period_s, 1, [&](double) { return torque; });
+  }
+  EXPECT_GT(lead_seen, 1e-6);  // the lead did act
+}
+
+TEST(AttitudeController, WithoutMotorModelTheFeedForwardIsTheEstimate) {
+  for (const ActuationKind a : {ActuationKind::torque, ActuationKind::esc}) {
+    AttitudeController c(paper_params(1e-3, a));  // esc: tau_motor_s = 0
+    for (std::uint64_t k = 0; k < 50; ++k) {
+      const ControllerOutput out = c.step(k, quat_from_euler_rpy(0.1, 0.0, 0.0), Vec3::Zero());
+      ASSERT_EQ(out.feedforward_B_Nm, out.xi_hat_Nm);
+      ASSERT_EQ(out.torque_delivered_B_Nm, out.torque_applied_B_Nm);
+      ASSERT_EQ(out.motor_speed_est_rad_s, (std::array<double, 4>{}));
+    }
+    EXPECT_EQ(c.correct_motor_speed(0, 1000.0), MotorSpeedStatus::no_motor_model);
+    EXPECT_EQ(c.counters().rejected_motor_speeds, 1u);
+  }
+}
+
+TEST(AttitudeController, MeasuredMotorSpeedsAreCheckedCountedAndShareTheGainWithTheMixer) {
+  AttitudeController c(motor_model_params());
+  AttitudeController reference(motor_model_params());
+  // Rejected: an index beyond the four ESCs, a non-finite speed; clamped: beyond [0, w_max].
+  EXPECT_EQ(c.correct_motor_speed(4, 1000.0), MotorSpeedStatus::bad_index);
+  EXPECT_EQ(c.correct_motor_speed(1, test::kNaN), MotorSpeedStatus::not_finite);
+  EXPECT_EQ(c.correct_motor_speed(1, test::kInf), MotorSpeedStatus::not_finite);
+  EXPECT_EQ(c.counters().rejected_motor_speeds, 3u);
+  EXPECT_EQ(c.correct_motor_speed(2, 1e5), MotorSpeedStatus::clamped);
+  EXPECT_EQ(c.correct_motor_speed(3, -5.0), MotorSpeedStatus::clamped);
+  EXPECT_EQ(c.counters().clamped_motor_speeds, 2u);
+  c.reset();
+  EXPECT_EQ(c.counters().motor_speed_corrections, 0u);
+  // Given motor 0 turning at 80 % of the nominal speed for its command (the same 20 ms lag),
+  // measured at every step,
+  const MotorParams& nominal = motor_model_params().mixer.motor;
+  const double decay = std::exp(-1e-3 / nominal.tau_motor_s);
+  ControllerOutput out, ref;
+  double w_true = 0.0;
+  for (std::uint64_t k = 0; k < 3000; ++k) {
+    if (k > 0) {
+      EXPECT_EQ(c.correct_motor_speed(0, w_true), MotorSpeedStatus::accepted);
+    }
+    out = c.step(k, quat_identity(), Vec3::Zero());
+    ref = reference.step(k, quat_identity(), Vec3::Zero());
+    const double target = 0.8 * motor_speed_from_esc_raw(out.esc_raw[0], nominal);
+    w_true = k == 0 ? target : target + (w_true - target) * decay;
+  }
+  // then its speed gain converges to 0.8 and its command rises to compensate; the others stay
+  // nominal.
+  EXPECT_NEAR(out.motor_speed_gain[0], 0.8, 1e-4);
+  EXPECT_EQ(out.motor_speed_gain[1], 1.0);
+  EXPECT_NEAR(esc_u_from_raw(out.esc_raw[0]), esc_u_from_raw(ref.esc_raw[0]) / 0.8, 2e-3);
+  EXPECT_EQ(c.counters().motor_speed_corrections, 2999u);
+  // reset() forgets the gains.
+  c.reset();
+  EXPECT_EQ(c.step(0, quat_identity(), Vec3::Zero()).motor_speed_gain[0], 1.0);
+}
+
 TEST(AttitudeController, TorqueModeSendsTheLawOutputAndNoMotorCommands) {
   AttitudeController c(paper_params());
   const ControllerOutput out = c.step(0, quat_from_euler_rpy(0.3, 0.0, 0.0), Vec3(0.1, 0.0, 0.0));
@@ -273,12 +381,13 @@ TEST(AttitudeController, GapsPropagateTheObserverAndTheReferenceUpToTheCap) {
 }
 
 TEST(AttitudeController, ResetReplaysTheSameRun) {
-  AttitudeController c(paper_params(1e-3, ActuationKind::esc));
+  AttitudeController c(motor_model_params());
   std::vector<ControllerOutput> first;
   for (int pass = 0; pass < 2; ++pass) {
     RigidBody body;
     body.q_WB = quat_from_euler_rpy(0.5, 0.2, -0.4);
     for (std::uint64_t k = 0; k < 300; ++k) {
+      if (k % 10 == 0) c.correct_motor_speed(k % 4, 1600.0);
       const ControllerOutput out = c.step(k, body.q_WB, body.w_WB_B);
       if (pass == 0) {
         first.push_back(out);
@@ -300,8 +409,11 @@ TEST(AttitudeController, ResetReplaysTheSameRun) {
 
 TEST(AttitudeController, StepDoesNotAllocateInAnyPath) {
   ADRC_SKIP_WITHOUT_ALLOC_COUNTING();
-  for (ActuationKind a : {ActuationKind::torque, ActuationKind::esc}) {
-    AttitudeController c(paper_params(1e-3, a));
+  for (int mode = 0; mode < 3; ++mode) {
+    // torque; esc without the motor model; esc with it, and measured speeds
+    AttitudeController c(mode == 0   ? paper_params()
+                         : mode == 1 ? paper_params(1e-3, ActuationKind::esc)
+                                     : motor_model_params());
     const ReferenceProfile target =
         ReferenceProfile::attitude(quat_from_euler_rpy(0.5, 0.0, 1.0), 1.0, 4.0);
     RigidBody body;
@@ -312,6 +424,7 @@ TEST(AttitudeController, StepDoesNotAllocateInAnyPath) {
       if (k == 900) c.set_thrust_N(0.2);
       const std::uint64_t index = k < 1500 ? k : k + 3;                    // gaps too
       const Quat q = k % 97 == 0 ? Quat(test::kNaN, 0, 0, 0) : body.q_WB;  // and rejections
+      if (k % 20 == 0) c.correct_motor_speed(k % 5, 1500.0 + k);
       const ControllerOutput out = c.step(index, q, body.w_WB_B);
       sink += out.torque_applied_B_Nm.x();
       body.q_WB = quat_integrate_body_rate(body.q_WB, Vec3(0.01, 0.02, -0.01), 1e-3);
@@ -363,6 +476,14 @@ TEST(AttitudeController, ConstructionRejectsBadParametersNamingThem) {
   p.reference = ReferenceProfile::attitude(quat_identity(), 1.0, 1.0);
   p.reference.target.gain_1_s = 5000.0;
   cases.push_back({p, "ReferenceGeneratorParams: target.gain_1_s = 5000 is out of range"});
+  p = AttitudeControllerParams{};
+  p.motor_speed_report_weight = 0.0;
+  cases.push_back({p,
+                   "AttitudeControllerParams: motor_speed_report_weight = 0 is out of range; "
+                   "allowed: (0, 1]"});
+  p = AttitudeControllerParams{};
+  p.mixer.motor.tau_motor_s = 20.0;
+  cases.push_back({p, "MixerParams: motor.tau_motor_s = 20 is out of range"});
   p = AttitudeControllerParams{};
   p.actuation = static_cast<ActuationKind>(9);
   cases.push_back({p, "AttitudeControllerParams: actuation = 9 is out of range"});

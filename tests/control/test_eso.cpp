@@ -139,6 +139,83 @@ TEST(Eso, ExactDiscretisationAgreesWithAFineRk4UnderTheSameZohInputs) {
   }
 }
 
+TEST(Eso, DecayingModesOfTheInputAgreeWithAFineRk4OfTheContinuousTorque) {
+  // Given the nominal motors' torque over each period, Gamma(s) = G0 + G1 e^{-s/tau} +
+  // G2 e^{-2 s/tau}, with random modes and held outputs y, when the discrete observer with
+  // input_tau_s = tau and a fine RK4 of the continuous eq (8) driven by that Gamma(s) see the same
+  // inputs, then they agree (the modes are integrated exactly, at any rate).
+  EsoGains g;
+  g.l2_1_s = Vec3(791.0, 180.0, 360.0);
+  g.l1_1_s2 = Vec3(6026.0, 10800.0, 43200.0);
+  g.l0_1_s3 = Vec3(17160.0, 216000.0, 1728000.0);
+  for (double period : {1e-3, 5e-3}) {
+    for (double tau : {0.005, 0.02, 0.1}) {
+      EsoParams p = params_with(g, period);
+      p.input_tau_s = tau;
+      Eso eso(p);
+      eso.reset(Vec3(0.1, -0.2, 0.05));
+      std::mt19937 rng(11);
+      std::uniform_real_distribution<double> torque(-0.01, 0.01), rate(-1.0, 1.0);
+      std::array<Vec3, 3> x;
+      for (int i = 0; i < 3; ++i) x[i] = Vec3(eso.w_e_hat_B()(i), 0.0, 0.0);
+      double max_rel_error = 0.0;
+      for (int k = 0; k < 100; ++k) {
+        EsoTorqueModes u;
+        u.held_B_Nm = Vec3(torque(rng), torque(rng), torque(rng));
+        u.decay1_B_Nm = Vec3(torque(rng), torque(rng), torque(rng));
+        u.decay2_B_Nm = Vec3(torque(rng), torque(rng), torque(rng));
+        const Vec3 y(rate(rng), rate(rng), rate(rng));
+        ASSERT_TRUE(eso.update(y, u));
+        for (int i = 0; i < 3; ++i) {
+          const Mat3 f = eso_observer_matrix(g.l2_1_s(i), g.l1_1_s2(i), g.l0_1_s3(i));
+          const Vec3 l(g.l2_1_s(i), g.l1_1_s2(i), g.l0_1_s3(i));
+          const double J = paper::inertia_kg_m2()(i);
+          const auto rhs = [&](const Vec3& s, double t) -> Vec3 {
+            const double gamma = u.held_B_Nm(i) + u.decay1_B_Nm(i) * std::exp(-t / tau) +
+                                 u.decay2_B_Nm(i) * std::exp(-2.0 * t / tau);
+            return f * s + Vec3(gamma / J, 0.0, 0.0) + l * y(i);
+          };
+          constexpr int kSub = 2000;
+          const double h = period / kSub;
+          for (int n = 0; n < kSub; ++n) {
+            const double t = n * h;
+            const Vec3 k1 = rhs(x[i], t), k2 = rhs(x[i] + 0.5 * h * k1, t + 0.5 * h),
+                       k3 = rhs(x[i] + 0.5 * h * k2, t + 0.5 * h), k4 = rhs(x[i] + h * k3, t + h);
+            x[i] += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+          }
+          const Vec3 discrete(eso.w_e_hat_B()(i), eso.eta1_rad_s2()(i), eso.eta2_rad_s3()(i));
+          for (int c = 0; c < 3; ++c) {
+            const double rel = std::abs(discrete(c) - x[i](c)) / std::max(1.0, std::abs(x[i](c)));
+            max_rel_error = std::max(max_rel_error, rel);
+          }
+        }
+      }
+      std::printf("modes vs RK4, %g Hz, tau %g s: max relative difference %.3g\n", 1.0 / period,
+                  tau, max_rel_error);
+      EXPECT_LT(max_rel_error, 1e-9) << "period " << period << " tau " << tau;
+    }
+  }
+}
+
+TEST(Eso, ModesWithOnlyTheHeldPartAreTheHeldUpdateBitForBit) {
+  // The same Phi and Gamma_u serve both updates, so a torque without decaying modes gives the
+  // held update exactly (the torque-mode path of the controller is untouched by the modes).
+  EsoParams p = params_with(EsoGains::bandwidth(Vec3::Constant(60.0)), 1e-3);
+  Eso held(p);
+  p.input_tau_s = 0.02;
+  Eso modes(p);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(held.axis_model(i).phi, modes.axis_model(i).phi);
+    EXPECT_EQ(held.axis_model(i).gamma_u, modes.axis_model(i).gamma_u);
+    EXPECT_EQ(held.axis_model(i).gamma_y, modes.axis_model(i).gamma_y);
+    EXPECT_EQ(held.axis_model(i).gamma_u1, Vec3::Zero());
+    // A mode decaying at 20 ms acts over a 1 ms period a little less than a held input.
+    EXPECT_LT(modes.axis_model(i).gamma_u1(0), modes.axis_model(i).gamma_u(0));
+    EXPECT_GT(modes.axis_model(i).gamma_u1(0), 0.9 * modes.axis_model(i).gamma_u(0));
+    EXPECT_LT(modes.axis_model(i).gamma_u2(0), modes.axis_model(i).gamma_u1(0));
+  }
+}
+
 TEST(Eso, ConvergesOnAConstantDisturbance) {
   const Vec3 xi(0.004, -0.003, 0.002);  // N m, K0 of the paper in size
   for (const EsoGains& g : {EsoGains::paper(), EsoGains::bandwidth(Vec3::Constant(20.0)),
@@ -228,7 +305,12 @@ TEST(Eso, UpdateRejectsNonFiniteInputsAndDoesNotAllocate) {
   EXPECT_EQ(eso.w_e_hat_B(), w);
   EXPECT_EQ(eso.eta1_rad_s2(), eta1);
   EXPECT_EQ(eso.eta2_rad_s3(), eta2);
+  EsoTorqueModes bad_modes;
+  bad_modes.decay2_B_Nm.y() = test::kNaN;
+  EXPECT_FALSE(eso.update(Vec3::Zero(), bad_modes));
+  EXPECT_EQ(eso.w_e_hat_B(), w);
   for (int k = 0; k < 1000; ++k) ASSERT_TRUE(eso.update(Vec3(0.1, 0.2, 0.3), Vec3::Zero()));
+  for (int k = 0; k < 1000; ++k) ASSERT_TRUE(eso.update(Vec3(0.1, 0.2, 0.3), EsoTorqueModes{}));
   if (adrc::test::AllocationCounter::supported()) {
     EXPECT_EQ(counter.count(), 0u);
   }
@@ -279,6 +361,11 @@ TEST(Eso, ConstructionRejectsEachBadParameterNamingIt) {
     EsoParams p = params_with(EsoGains::paper(), 1e-3);
     p.discretisation = static_cast<EsoDiscretisation>(7);
     cases.push_back({"method", p, "EsoParams: discretisation = 7 is out of range"});
+  }
+  for (double tau : {-0.01, 5e-5, 11.0, test::kNaN}) {
+    EsoParams p = params_with(EsoGains::paper(), 1e-3);
+    p.input_tau_s = tau;
+    cases.push_back({"input tau", p, "EsoParams: input_tau_s = "});
   }
   for (const Bad& c : cases) {
     const std::string error = test::construction_error<Eso>(c.params);

@@ -241,6 +241,54 @@ TEST(Mixer, MixDoesNotAllocate) {
   EXPECT_GT(sink, 0.0);
 }
 
+TEST(Mixer, UnitSpeedGainsGiveTheNominalMixBitForBit) {
+  const Mixer mixer(bench_params());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> t(-0.012, 0.012), thrust(0.0, 0.7);
+  for (int n = 0; n < 2000; ++n) {
+    const Vec3 torque(t(rng), t(rng), 0.5 * t(rng));
+    const double T = thrust(rng);
+    const MixerOutput a = mixer.mix(torque, T);
+    const MixerOutput b = mixer.mix(torque, T, {1.0, 1.0, 1.0, 1.0});
+    ASSERT_EQ(a.motor_thrust_N, b.motor_thrust_N) << n;
+    ASSERT_EQ(a.esc_raw, b.esc_raw) << n;
+    ASSERT_EQ(a.torque_achieved_B_Nm, b.torque_achieved_B_Nm) << n;
+    ASSERT_EQ(a.saturation.any(), b.saturation.any()) << n;
+  }
+}
+
+TEST(Mixer, WeakerMotorsGetLargerCommandsAndTheirSmallerRangeInTheDesaturation) {
+  // Given motors whose measured speed is 0.75 to 1.1 of the nominal for their command,
+  const Mixer mixer(bench_params());
+  const MotorParams& m = bench::motor_params();
+  const std::array<double, 4> gain{0.75, 1.0, 0.9, 1.1};
+  // when a torque that fits is mixed, then the commands are divided by the gains and the torque
+  // those motors deliver is the one asked for (within the RawCommand quantisation),
+  const Vec3 wanted(2e-3, -1.5e-3, 1e-3);
+  const MixerOutput out = mixer.mix(wanted, bench::kHoverThrust_N, gain);
+  ASSERT_FALSE(out.saturation.any());
+  const MixerOutput nominal = mixer.mix(wanted, bench::kHoverThrust_N);
+  std::array<double, 4> delivered{};
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_NEAR(out.motor_u[i], nominal.motor_u[i] / gain[i], 1e-12) << i;
+    delivered[i] = motor_thrust_from_u(gain[i] * esc_u_from_raw(out.esc_raw[i]), m);
+  }
+  const Wrench w = wrench_from_motor_thrusts(allocation_matrix(bench::geometry(), m), delivered);
+  EXPECT_LT((w.torque_B_Nm - wanted).cwiseAbs().maxCoeff(), 5e-6);
+  EXPECT_LT((out.torque_achieved_B_Nm - w.torque_B_Nm).norm(), 1e-15);
+  // and for any input, each motor stays within its own range [0, k_f (g w_max)^2], u <= 1.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> t(-0.03, 0.03), thrust(0.0, 0.8);
+  for (int n = 0; n < 5000; ++n) {
+    const MixerOutput o = mixer.mix(Vec3(t(rng), t(rng), t(rng)), thrust(rng), gain);
+    for (std::size_t i = 0; i < 4; ++i) {
+      ASSERT_LE(o.motor_thrust_N[i], motor_thrust_from_u(gain[i], m) * (1 + 1e-12)) << n;
+      ASSERT_GE(o.motor_thrust_N[i], 0.0) << n;
+      ASSERT_LE(o.motor_u[i], 1.0) << n;
+    }
+  }
+}
+
 TEST(Mixer, ConstructionRejectsEachBadParameterNamingIt) {
   struct Bad {
     MixerParams params;
@@ -258,7 +306,15 @@ TEST(Mixer, ConstructionRejectsEachBadParameterNamingIt) {
   cases.push_back({p, "MixerParams: motor.w_max_rad_s = nan is out of range; allowed: > 0"});
   p = bench_params();
   p.motor.tau_motor_s = -0.1;
-  cases.push_back({p, "MixerParams: motor.tau_motor_s = -0.1 is out of range; allowed: >= 0"});
+  cases.push_back({p,
+                   "MixerParams: motor.tau_motor_s = -0.1 is out of range; allowed: 0 (no lag "
+                   "modelled) or [1e-4, 10] s"});
+  p = bench_params();
+  p.motor.tau_motor_s = 5e-5;  // too short to model: below the plant's own lower bound
+  cases.push_back({p, "MixerParams: motor.tau_motor_s = 5e-05 is out of range"});
+  p = bench_params();
+  p.motor.tau_motor_s = 11.0;
+  cases.push_back({p, "MixerParams: motor.tau_motor_s = 11 is out of range"});
   p = bench_params();
   p.geometry.spin = {1, -1, -1, 1};
   cases.push_back({p, "MixerParams: geometry.spin[1] = -1 is out of range; allowed: spin[0]"});
