@@ -44,6 +44,8 @@ TEST(PlantConfig, InvalidFieldsAreRejectedNamingTheField) {
       {"at most " + std::to_string(kMaxStates - kBodyStates) + " states",
        [](PlantConfig& c) { c.disturbances.assign(9, GustConfig{}); }},
       {"imu.gyro.rate_hz", [](PlantConfig& c) { c.imu.gyro.rate_hz = -1.0; }},
+      {"actuation.esc_status_rate_hz",
+       [](PlantConfig& c) { c.actuation.esc_status_rate_hz = 50.0; }},  // torque mode: no ESCs
   };
   const std::vector<BadField> esc_cases = {
       {"vehicle.motor.k_f_N_per_rad2s2",
@@ -58,6 +60,10 @@ TEST(PlantConfig, InvalidFieldsAreRejectedNamingTheField) {
        [](PlantConfig& c) {
          c.initial.motor_speed_rad_s = std::array<double, 4>{0, 1e5, 0, 0};
        }},
+      {"actuation.esc_status_rate_hz",
+       [](PlantConfig& c) { c.actuation.esc_status_rate_hz = 0.5; }},
+      {"actuation.esc_status_rate_hz",
+       [=](PlantConfig& c) { c.actuation.esc_status_rate_hz = nan; }},
       {"initial.esc_command_raw[3]",
        [](PlantConfig& c) {
          c.initial.esc_command_raw = std::array<int, 4>{0, 0, 0, -5};

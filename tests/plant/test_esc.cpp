@@ -168,6 +168,35 @@ TEST(Esc, GyroscopicTorqueIsMinusWCrossRotorMomentum) {
   }
 }
 
+TEST(Esc, StatusReportsTheMotorSpeedsInWholeRpmAtTheirRate) {
+  // Given ESCs reporting at 50 Hz while the motors spin up from hover to a higher command
+  PlantConfig c = esc_config();
+  c.actuation.esc_status_rate_hz = 50.0;
+  Plant p(c);
+  p.set_esc_command({7000, 6000, 8191, 5000});
+  constexpr double kRpm = 2.0 * 3.14159265358979323846 / 60.0;  // rad/s per rpm
+  int reports = 0;
+  for (int k = 0; k < 1000; ++k) {  // 1 s at 1 kHz
+    if (const auto s = p.poll_esc_status()) {
+      // Then a report is due at every 20 ms, with the speeds of that instant in whole rpm
+      EXPECT_NEAR(s->t_s, 0.02 * reports, 1e-9);
+      for (std::size_t i = 0; i < 4; ++i) {
+        const double rpm = s->speed_rad_s[i] / kRpm;
+        EXPECT_NEAR(rpm, std::round(rpm), 1e-6) << i;
+        EXPECT_LE(std::abs(s->speed_rad_s[i] - p.state().motor_speed_rad_s[i]), 0.5 * kRpm) << i;
+      }
+      ++reports;
+    }
+    EXPECT_FALSE(p.poll_esc_status().has_value());  // once per instant
+    p.step(1e-3);
+  }
+  EXPECT_EQ(reports, 50);
+  // and without a rate there are none.
+  Plant silent(esc_config());
+  silent.step(0.1);
+  EXPECT_FALSE(silent.poll_esc_status().has_value());
+}
+
 TEST(Esc, RawCommandsAreClampedToWhatForwardOnlyEscsAccept) {
   Plant p(esc_config());
   const double w_max = p.config().vehicle.motor.w_max_rad_s;

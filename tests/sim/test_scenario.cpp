@@ -279,6 +279,21 @@ INSTANTIATE_TEST_SUITE_P(
                 "name: bad\nduration_s: 2\ncontroller:\n  reference: {kind: hold, q_WD_initial: "
                 "[0, 0, 0, 0]}\n",
                 "controller.reference", "q_WD_initial", 4},
+        BadFile{"nominal motor time constant too long",
+                "name: bad\nduration_s: 2\ncontroller:\n  mixer:\n    motor:\n      tau_motor_s: "
+                "20\n",
+                "controller.mixer", "motor.tau_motor_s = 20 is out of range; allowed: 0 (no lag "
+                "modelled) or [1e-4, 10] s", 6},
+        BadFile{"speed report weight 0",
+                "name: bad\nduration_s: 2\ncontroller:\n  motor_speed_report_weight: 0\n",
+                "controller: AttitudeControllerParams: motor_speed_report_weight = 0",
+                "allowed: (0, 1]", 4},
+        BadFile{"esc status in torque mode",
+                "name: bad\nduration_s: 2\nactuation: {esc_status_rate_hz: 50}\n",
+                "actuation.esc_status_rate_hz = 50", "0 in torque mode", 3},
+        BadFile{"esc status too slow",
+                "name: bad\nduration_s: 2\nactuation: {mode: esc, esc_status_rate_hz: 0.5}\n",
+                "actuation.esc_status_rate_hz = 0.5", "0 (no reports) or [1, 10000] Hz", 3},
         BadFile{"esc thrust above 4 f_max",
                 "name: bad\nduration_s: 2\nactuation: {mode: esc, thrust_N: 5}\n",
                 "actuation.thrust_N", "thrust_N = 5", 3},

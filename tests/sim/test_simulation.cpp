@@ -188,10 +188,14 @@ TEST(Loop, ASlowerImuIsHeldBetweenItsSamples) {
 TEST(Loop, StepAllocatesNothingWithEveryModelInBothModes) {
   ADRC_SKIP_WITHOUT_ALLOC_COUNTING();
   for (const char* mode : {"torque", "esc"}) {
+    // (esc: the motor model, and the ESCs reporting their speed at 50 Hz)
+    const std::string actuation = std::string(mode) == "esc"
+                                      ? std::string("{mode: esc, esc_status_rate_hz: 50}")
+                                      : std::string("{mode: torque}");
     const ScenarioConfig s = parse_scenario(std::string(R"(
 name: everything
 duration_s: 1
-actuation: {mode: )") + mode + R"(}
+actuation: )") + actuation + R"(
 imu: {preset: mems}
 disturbances:
   - eq12: {}
@@ -208,6 +212,9 @@ disturbances:
     while (!sim.done()) acc.add(metrics_sample(sim.step()));
     EXPECT_EQ(counter.count(), 0u) << mode;
     EXPECT_EQ(sim.steps_done(), 1000u);
+    if (std::string(mode) == "esc") {
+      EXPECT_EQ(sim.controller().counters().motor_speed_corrections, 4u * 50u);
+    }
   }
 }
 
