@@ -63,6 +63,16 @@ RunStats run(AttitudeController& c, RigidBody& body, double t_end, double settle
 // so in `esc` mode the controller's nominal motors have none either (tau_motor_s = 0: the ESO is
 // fed the allocated torque). The motor model is tested against the plant's lagged motors in
 // tests/sim/test_motor_observer.cpp.
+// The ESO a controller with these parameters runs (to feed a copy the same sequence).
+EsoParams eso_params_of(const AttitudeControllerParams& p, double input_tau_s = 0.0) {
+  EsoParams ep;
+  ep.inertia_kg_m2 = p.inertia_kg_m2;
+  ep.gains = p.eso_gains;
+  ep.period_s = p.period_s;
+  ep.input_tau_s = input_tau_s;
+  return ep;
+}
+
 AttitudeControllerParams paper_params(double period_s = 1e-3,
                                       ActuationKind actuation = ActuationKind::torque) {
   AttitudeControllerParams p;  // defaults: the paper's J, ESO gains, sinusoid, eq (11) bounds
@@ -181,11 +191,7 @@ TEST(AttitudeController, EscModeFeedsTheObserverTheAllocatedTorque) {
   AttitudeControllerParams p = paper_params(1e-3, ActuationKind::esc);
   p.reference = ReferenceProfile::hold();
   AttitudeController c(p);
-  EsoParams ep;
-  ep.inertia_kg_m2 = p.inertia_kg_m2;
-  ep.gains = p.eso_gains;
-  ep.period_s = p.period_s;
-  Eso shadow(ep);
+  Eso shadow(eso_params_of(p));
   const Vec3 disturbance(0.006, -0.006, 0.003);
   RigidBody body;
   body.q_WB = quat_from_euler_rpy(0.5, -0.3, 0.2);
@@ -217,12 +223,7 @@ TEST(AttitudeController, EscModeFeedsTheObserverWhatTheNominalMotorsDeliver) {
   // commands sent, and the law is given xi_hat + tau J (eta2 + L1 (w_e - w_e_hat)).
   const AttitudeControllerParams p = motor_model_params();
   AttitudeController c(p);
-  EsoParams ep;
-  ep.inertia_kg_m2 = p.inertia_kg_m2;
-  ep.gains = p.eso_gains;
-  ep.period_s = p.period_s;
-  ep.input_tau_s = p.mixer.motor.tau_motor_s;
-  Eso shadow(ep);
+  Eso shadow(eso_params_of(p, p.mixer.motor.tau_motor_s));
   MotorModel motors(p.mixer, p.period_s);
   RigidBody body;
   body.q_WB = quat_from_euler_rpy(0.3, -0.2, 0.1);

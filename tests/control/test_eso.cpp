@@ -95,6 +95,36 @@ TEST(EsoGains, PaperGainsHaveAFastPoleNearMinus783) {
   }
 }
 
+// One period of a fine RK4 of axis i of the continuous eq (8), x' = F x + (Gamma(t) / J, 0, 0) +
+// L y, with y held and Gamma(t) given over the period (t from 0).
+template <class GammaOfT>
+void rk4_axis(Vec3& x, const EsoGains& g, int i, double y, double period, int substeps,
+              const GammaOfT& gamma_of_t) {
+  const Mat3 f = eso_observer_matrix(g.l2_1_s(i), g.l1_1_s2(i), g.l0_1_s3(i));
+  const Vec3 l(g.l2_1_s(i), g.l1_1_s2(i), g.l0_1_s3(i));
+  const double J = paper::inertia_kg_m2()(i);
+  const auto rhs = [&](const Vec3& s, double t) -> Vec3 {
+    return f * s + Vec3(gamma_of_t(t) / J, 0.0, 0.0) + l * y;
+  };
+  const double h = period / substeps;
+  for (int n = 0; n < substeps; ++n) {
+    const double t = n * h;
+    const Vec3 k1 = rhs(x, t), k2 = rhs(x + 0.5 * h * k1, t + 0.5 * h),
+               k3 = rhs(x + 0.5 * h * k2, t + 0.5 * h), k4 = rhs(x + h * k3, t + h);
+    x += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+}
+
+// Largest difference between axis i of the discrete observer and x, relative (at least 1).
+double relative_difference(const Eso& eso, int i, const Vec3& x) {
+  const Vec3 discrete(eso.w_e_hat_B()(i), eso.eta1_rad_s2()(i), eso.eta2_rad_s3()(i));
+  double out = 0.0;
+  for (int c = 0; c < 3; ++c) {
+    out = std::max(out, std::abs(discrete(c) - x(c)) / std::max(1.0, std::abs(x(c))));
+  }
+  return out;
+}
+
 TEST(Eso, ExactDiscretisationAgreesWithAFineRk4UnderTheSameZohInputs) {
   // Given different gains on each axis and random held inputs, when the discrete observer and a
   // fine RK4 of the continuous eq (8) see the same u, y held over each period, then they agree.
@@ -115,22 +145,8 @@ TEST(Eso, ExactDiscretisationAgreesWithAFineRk4UnderTheSameZohInputs) {
       const Vec3 y(rate(rng), rate(rng), rate(rng));
       eso.update(y, u);
       for (int i = 0; i < 3; ++i) {
-        const Mat3 f = eso_observer_matrix(g.l2_1_s(i), g.l1_1_s2(i), g.l0_1_s3(i));
-        const Vec3 drive = Vec3(u(i) / paper::inertia_kg_m2()(i), 0.0, 0.0) +
-                           Vec3(g.l2_1_s(i), g.l1_1_s2(i), g.l0_1_s3(i)) * y(i);
-        const auto rhs = [&](const Vec3& s) -> Vec3 { return f * s + drive; };
-        constexpr int kSub = 1000;
-        const double h = period / kSub;
-        for (int s = 0; s < kSub; ++s) {
-          const Vec3 k1 = rhs(x[i]), k2 = rhs(x[i] + 0.5 * h * k1), k3 = rhs(x[i] + 0.5 * h * k2),
-                     k4 = rhs(x[i] + h * k3);
-          x[i] += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
-        }
-        const Vec3 discrete(eso.w_e_hat_B()(i), eso.eta1_rad_s2()(i), eso.eta2_rad_s3()(i));
-        for (int c = 0; c < 3; ++c) {
-          const double rel = std::abs(discrete(c) - x[i](c)) / std::max(1.0, std::abs(x[i](c)));
-          max_rel_error = std::max(max_rel_error, rel);
-        }
+        rk4_axis(x[i], g, i, y(i), period, 1000, [&](double) { return u(i); });
+        max_rel_error = std::max(max_rel_error, relative_difference(eso, i, x[i]));
       }
     }
     std::printf("exact ZOH vs RK4, %g Hz: max relative difference %.3g\n", 1.0 / period,
@@ -167,27 +183,11 @@ TEST(Eso, DecayingModesOfTheInputAgreeWithAFineRk4OfTheContinuousTorque) {
         const Vec3 y(rate(rng), rate(rng), rate(rng));
         ASSERT_TRUE(eso.update(y, u));
         for (int i = 0; i < 3; ++i) {
-          const Mat3 f = eso_observer_matrix(g.l2_1_s(i), g.l1_1_s2(i), g.l0_1_s3(i));
-          const Vec3 l(g.l2_1_s(i), g.l1_1_s2(i), g.l0_1_s3(i));
-          const double J = paper::inertia_kg_m2()(i);
-          const auto rhs = [&](const Vec3& s, double t) -> Vec3 {
-            const double gamma = u.held_B_Nm(i) + u.decay1_B_Nm(i) * std::exp(-t / tau) +
-                                 u.decay2_B_Nm(i) * std::exp(-2.0 * t / tau);
-            return f * s + Vec3(gamma / J, 0.0, 0.0) + l * y(i);
-          };
-          constexpr int kSub = 2000;
-          const double h = period / kSub;
-          for (int n = 0; n < kSub; ++n) {
-            const double t = n * h;
-            const Vec3 k1 = rhs(x[i], t), k2 = rhs(x[i] + 0.5 * h * k1, t + 0.5 * h),
-                       k3 = rhs(x[i] + 0.5 * h * k2, t + 0.5 * h), k4 = rhs(x[i] + h * k3, t + h);
-            x[i] += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
-          }
-          const Vec3 discrete(eso.w_e_hat_B()(i), eso.eta1_rad_s2()(i), eso.eta2_rad_s3()(i));
-          for (int c = 0; c < 3; ++c) {
-            const double rel = std::abs(discrete(c) - x[i](c)) / std::max(1.0, std::abs(x[i](c)));
-            max_rel_error = std::max(max_rel_error, rel);
-          }
+          rk4_axis(x[i], g, i, y(i), period, 2000, [&](double t) {
+            return u.held_B_Nm(i) + u.decay1_B_Nm(i) * std::exp(-t / tau) +
+                   u.decay2_B_Nm(i) * std::exp(-2.0 * t / tau);
+          });
+          max_rel_error = std::max(max_rel_error, relative_difference(eso, i, x[i]));
         }
       }
       std::printf("modes vs RK4, %g Hz, tau %g s: max relative difference %.3g\n", 1.0 / period,

@@ -16,3 +16,15 @@ target_compile_definitions(test_hil_run_usage PRIVATE HIL_RUN_EXE="$<TARGET_FILE
 add_dependencies(test_hil_run_usage hil-run hil-plant hil-controller)
 adrc_target_defaults(test_hil_run_usage)
 adrc_gtest(test_hil_run_usage LABELS process)
+
+# The observer that knows the motors, over the bus: paper-esc-fast.yaml in lockstep against
+# hil-sim and the torque-actuated bound (labels vcan, process).
+add_executable(test_hil_run_motor_observer test_hil_run_motor_observer.cpp)
+target_link_libraries(test_hil_run_motor_observer PRIVATE adrc_hil_process_support
+                                                          GTest::gtest_main)
+target_compile_definitions(test_hil_run_motor_observer PRIVATE HIL_RUN_EXE="$<TARGET_FILE:hil-run>"
+                                                               HIL_SIM_EXE="$<TARGET_FILE:hil-sim>"
+                                                               ADRC_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(test_hil_run_motor_observer hil-run hil-plant hil-controller hil-sim)
+adrc_target_defaults(test_hil_run_motor_observer)
+adrc_gtest(test_hil_run_motor_observer LABELS vcan process PROPERTIES RUN_SERIAL TRUE TIMEOUT 1200)
