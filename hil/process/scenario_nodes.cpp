@@ -17,10 +17,11 @@ void check_bench_rates(const sim::ScenarioConfig& s) {
                        "Hz"});
   }
   if (s.plant.actuation.esc_status_rate_hz != 0.0) {
-    throw std::invalid_argument(
-        s.source + ": actuation.esc_status_rate_hz = " +
-        std::to_string(s.plant.actuation.esc_status_rate_hz) +
-        ": the bench does not carry esc.Status to the controller yet (hil-sim only); remove it");
+    // The ESCs' speed reports feed the controller's motor model in hil-sim only so far.
+    throw ConfigError({s.source, "actuation.esc_status_rate_hz", -1,
+                       value_text(s.plant.actuation.esc_status_rate_hz),
+                       "0 on the bench (esc.Status does not reach the controller yet; hil-sim only)",
+                       "Hz"});
   }
 }
 
