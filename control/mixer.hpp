@@ -58,11 +58,15 @@ std::array<double, 4> motor_thrusts_from_esc_raw(const MotorParams& m,
 Wrench wrench_from_esc_raw(const QuadXGeometry& g, const MotorParams& m,
                            const std::array<int, 4>& raw) noexcept;
 
+inline constexpr double kMinMotorTauS = 1e-4;  // nominal motor time constant range [s]
+inline constexpr double kMaxMotorTauS = 10.0;
+
 struct MixerParams {
   QuadXGeometry geometry;
   MotorParams motor;
 
-  // First invalid field: arm length, k_f, k_m, w_max > 0, tau_motor >= 0, spins +1/-1 with the
+  // First invalid field: arm length, k_f, k_m, w_max > 0, tau_motor 0 (no lag modelled: the
+  // ESO is fed the commanded torque) or in [1e-4, 10] s, spins +1/-1 with the
   // diagonal motors (0 and 1, 2 and 3) turning the same way and the two diagonals opposite.
   // RT-safe.
   std::optional<Violation> first_violation() const noexcept;
@@ -96,6 +100,13 @@ class Mixer {
 
   // Allocates torque_B_Nm and the collective thrust_N with the desaturation above. RT-safe.
   MixerOutput mix(const Vec3& torque_B_Nm, double thrust_N) const noexcept;
+  // The same for motors whose speed is speed_gain_i times the nominal u w_max (measured, see
+  // motor_model.hpp): u_i = sqrt(f_i / f_max) / speed_gain_i, clamped to [0, 1], and the achieved
+  // wrench of the rounded commands at those speeds. The desaturation keeps the nominal f_max
+  // (what a weaker motor cannot give is lost at its clamp, and not in the achieved torque).
+  // With every gain 1 the output is that of mix() above, bit for bit. RT-safe.
+  MixerOutput mix(const Vec3& torque_B_Nm, double thrust_N,
+                  const std::array<double, 4>& speed_gain) const noexcept;
 
   double motor_thrust_max_N() const noexcept { return f_max_N_; }
   const Eigen::Matrix4d& allocation() const noexcept { return allocation_; }  // A

@@ -288,6 +288,7 @@ void read_controller(MapReader m, control::AttitudeControllerParams& c) {
   read_geometry(mixer.map("geometry"), c.mixer.geometry);
   read_motor(mixer.map("motor"), c.mixer.motor);
   mixer.finish();
+  m.get("motor_speed_report_weight", c.motor_speed_report_weight);
   std::uint64_t catch_up = c.max_catch_up_periods;
   m.get("max_catch_up_periods", catch_up);
   if (catch_up > std::numeric_limits<std::uint32_t>::max()) {
@@ -328,6 +329,7 @@ Parsed read_document(YamlSource& src, const YAML::Node& root) {
   actuation.get_enum(
       "mode", mode, {{"torque", plant::ActuationMode::torque}, {"esc", plant::ActuationMode::esc}});
   actuation.get("thrust_N", p.thrust_N);
+  actuation.get("esc_status_rate_hz", s.plant.actuation.esc_status_rate_hz);
   actuation.finish();
   s.plant.actuation.mode = mode;
   s.plant.actuation.thrust_N = p.thrust_N;

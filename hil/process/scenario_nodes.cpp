@@ -16,6 +16,13 @@ void check_bench_rates(const sim::ScenarioConfig& s) {
                            " (the controller runs once per IMU sample: set both to the same rate)",
                        "Hz"});
   }
+  if (s.plant.actuation.esc_status_rate_hz != 0.0) {
+    // The ESCs' speed reports feed the controller's motor model in hil-sim only so far.
+    throw ConfigError({s.source, "actuation.esc_status_rate_hz", -1,
+                       value_text(s.plant.actuation.esc_status_rate_hz),
+                       "0 on the bench (esc.Status does not reach the controller yet; hil-sim only)",
+                       "Hz"});
+  }
 }
 
 const char* actuation_name(control::ActuationKind kind) noexcept {

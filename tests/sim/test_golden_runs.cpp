@@ -50,14 +50,17 @@ struct Golden {
 
 const std::vector<std::string> kShort = {"duration_s=1.5", "settle_time_s=0.5"};
 
+// The three esc-mode runs (paper-esc, attitude-step, payload events, esc) changed on purpose with
+// the motor-aware ESO (issue 15: the ESO takes the nominal motors' torque); the torque-mode ones
+// are still the bytes of 35ac1d7.
 std::vector<Golden> golden_runs() {
   return {
       {"paper", "paper", {}, 0xbeb5f5b650a053c6, 0x8479e401ab71e688},
-      {"paper-esc", "paper-esc", {}, 0x52e51a1202dfaa29, 0xcec76add46064643},
+      {"paper-esc", "paper-esc", {}, 0x3263545e93e5e806, 0xbd47fd77ee419c21},
       {"cable-load", "cable-load", {}, 0x3ba7da2cf3904567, 0x7f87285b46286fb8},
       {"gripper", "gripper", {}, 0x709315afaf4b8b5d, 0xd180f0ee7ca6c3e0},
       {"gust-noisy-imu", "gust-noisy-imu", {}, 0xb7089d7ff55134c0, 0x7132413d337be0bd},
-      {"attitude-step", "attitude-step", {}, 0x06dee8d7d394250f, 0xc2b7d062adcfceca},
+      {"attitude-step", "attitude-step", {}, 0x7600df61414f16fa, 0x7474ea853b417ace},
       {"held inputs",
        "paper",
        {"disturbances=[{eq12: {start_s: 0.2504, scale: 0.7}}, {step_torque: {torque_Nm: [0.002, "
@@ -74,8 +77,8 @@ std::vector<Golden> golden_runs() {
        "paper-esc",
        {"disturbances=[{eq12: {}}, {payload: {mass_kg: 0.005, position_B_m: [0.004, 0.002, "
         "-0.02], inertia_B_kgm2: [1.0e-7, 1.0e-7, 1.0e-7], attach_s: 0.40005, release_s: 1.1}}]"},
-       0xc9e7c167631a5840,
-       0xa3712aa478f6e453},
+       0x25c553d9b9e6da9e,
+       0x6fb8a7b1f618814a},
       {"gust and cable",
        "cable-load",
        {"disturbances=[{eq12: {}}, {gust: {std_Nm: [3.0e-4, 3.0e-4, 1.5e-4], seed: 9}}, "
