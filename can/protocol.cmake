@@ -1,5 +1,5 @@
-# Protocol core sources (no I/O): DroneCAN transport and messages, bench frames, bus load,
-# candump text parser. The list is also published as a global property so that fuzz/ can
+# Protocol core sources (no I/O): DroneCAN transport, messages, protocol types and services,
+# node-ID allocator and allocatee; bench frames, bus load, candump text parser. The list is also published as a global property so that fuzz/ can
 # compile an instrumented copy (-fsanitize=fuzzer-no-link) without touching this target.
 set(_adrc_can_protocol_sources
   ${CMAKE_CURRENT_LIST_DIR}/dronecan/crc.cpp
@@ -8,6 +8,11 @@ set(_adrc_can_protocol_sources
   ${CMAKE_CURRENT_LIST_DIR}/dronecan/transport.cpp
   ${CMAKE_CURRENT_LIST_DIR}/dronecan/reassembler.cpp
   ${CMAKE_CURRENT_LIST_DIR}/dronecan/messages.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/dronecan/protocol_types.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/dronecan/param.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/dronecan/service.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/dronecan/node_id_allocator.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/dronecan/node_id_allocatee.cpp
   ${CMAKE_CURRENT_LIST_DIR}/bench_frames.cpp
   ${CMAKE_CURRENT_LIST_DIR}/busload.cpp
   ${CMAKE_CURRENT_LIST_DIR}/candump_parse.cpp

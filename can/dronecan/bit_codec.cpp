@@ -58,6 +58,35 @@ void BitWriter::write_float32(float value) noexcept {
   write_unsigned(std::bit_cast<std::uint32_t>(value), 32);
 }
 
+void BitWriter::write_bytes(std::span<const std::uint8_t> bytes) noexcept {
+  if (!ok_ || bit_ + bytes.size() * 8 > buffer_.size() * 8) {
+    ok_ = false;
+    return;
+  }
+  if (bit_ % 8 == 0) {  // aligned: a copy
+    std::copy(bytes.begin(), bytes.end(), buffer_.begin() + static_cast<std::ptrdiff_t>(bit_ / 8));
+    bit_ += bytes.size() * 8;
+    return;
+  }
+  for (std::uint8_t b : bytes) write_unsigned(b, 8);
+}
+
+bool BitReader::read_bytes(std::span<std::uint8_t> out) noexcept {
+  if (!ok_ || out.size() * 8 > bits_remaining()) {
+    ok_ = false;
+    std::fill(out.begin(), out.end(), std::uint8_t{0});
+    return false;
+  }
+  if (bit_ % 8 == 0) {
+    const auto first = buffer_.begin() + static_cast<std::ptrdiff_t>(bit_ / 8);
+    std::copy(first, first + static_cast<std::ptrdiff_t>(out.size()), out.begin());
+    bit_ += out.size() * 8;
+    return true;
+  }
+  for (std::uint8_t& b : out) b = static_cast<std::uint8_t>(read_unsigned(8));
+  return true;
+}
+
 std::uint64_t BitReader::read_unsigned(unsigned width) noexcept {
   if (!ok_ || width == 0 || width > 64 || width > bits_remaining()) {
     ok_ = false;

@@ -31,6 +31,8 @@ class BitWriter {
   void write_bool(bool value) noexcept { write_unsigned(value ? 1u : 0u, 1); }
   void write_float16(float value) noexcept;
   void write_float32(float value) noexcept;
+  // Writes each byte as a uint8 field (DSDL uint8[] elements).
+  void write_bytes(std::span<const std::uint8_t> bytes) noexcept;
 
   std::size_t bit_count() const noexcept { return bit_; }
   // Bytes used, the last one padded: ceil(bit_count / 8).
@@ -53,6 +55,8 @@ class BitReader {
   bool read_bool() noexcept { return read_unsigned(1) != 0; }
   float read_float16() noexcept;
   float read_float32() noexcept;
+  // Reads out.size() uint8 fields into `out`; false (ok() == false, out zeroed) past the end.
+  bool read_bytes(std::span<std::uint8_t> out) noexcept;
 
   std::size_t bit_position() const noexcept { return bit_; }
   std::size_t bits_remaining() const noexcept { return buffer_.size() * 8 - bit_; }

@@ -37,13 +37,25 @@ std::optional<std::size_t> encode(const EscStatus& msg, Payload& out) noexcept {
   return w.byte_count();
 }
 
-std::optional<std::size_t> encode(const NodeStatus& msg, Payload& out) noexcept {
-  BitWriter w(out);
+void write_fields(BitWriter& w, const NodeStatus& msg) noexcept {
   w.write_unsigned(msg.uptime_sec, 32);
   w.write_unsigned(clamp_unsigned(msg.health, 2), 2);
   w.write_unsigned(clamp_unsigned(msg.mode, 3), 3);
   w.write_unsigned(clamp_unsigned(msg.sub_mode, 3), 3);
   w.write_unsigned(msg.vendor_specific_status_code, 16);
+}
+
+void read_fields(BitReader& r, NodeStatus& out) noexcept {
+  out.uptime_sec = static_cast<std::uint32_t>(r.read_unsigned(32));
+  out.health = static_cast<std::uint8_t>(r.read_unsigned(2));
+  out.mode = static_cast<std::uint8_t>(r.read_unsigned(3));
+  out.sub_mode = static_cast<std::uint8_t>(r.read_unsigned(3));
+  out.vendor_specific_status_code = static_cast<std::uint16_t>(r.read_unsigned(16));
+}
+
+std::optional<std::size_t> encode(const NodeStatus& msg, Payload& out) noexcept {
+  BitWriter w(out);
+  write_fields(w, msg);
   return w.byte_count();
 }
 
@@ -84,11 +96,7 @@ DecodeStatus decode(std::span<const std::uint8_t> payload, EscStatus& out) noexc
 DecodeStatus decode(std::span<const std::uint8_t> payload, NodeStatus& out) noexcept {
   if (payload.size() != NodeStatus::kMaxPayload) return DecodeStatus::wrong_length;
   BitReader r(payload);
-  out.uptime_sec = static_cast<std::uint32_t>(r.read_unsigned(32));
-  out.health = static_cast<std::uint8_t>(r.read_unsigned(2));
-  out.mode = static_cast<std::uint8_t>(r.read_unsigned(3));
-  out.sub_mode = static_cast<std::uint8_t>(r.read_unsigned(3));
-  out.vendor_specific_status_code = static_cast<std::uint16_t>(r.read_unsigned(16));
+  read_fields(r, out);
   return DecodeStatus::ok;
 }
 
@@ -139,6 +147,22 @@ std::optional<AcceptedType> accept_bench_messages(std::uint16_t data_type_id,
     default:
       return std::nullopt;
   }
+}
+
+const char* to_string(DecodeStatus status) noexcept {
+  switch (status) {
+    case DecodeStatus::ok:
+      return "ok";
+    case DecodeStatus::wrong_length:
+      return "wrong_length";
+    case DecodeStatus::unknown_type:
+      return "unknown_type";
+    case DecodeStatus::bad_union_tag:
+      return "bad_union_tag";
+    case DecodeStatus::array_too_long:
+      return "array_too_long";
+  }
+  return "unknown";
 }
 
 std::string_view message_name(std::uint16_t data_type_id) noexcept {

@@ -25,6 +25,7 @@
 #include <string_view>
 #include <variant>
 
+#include "can/dronecan/dsdl.hpp"
 #include "can/dronecan/reassembler.hpp"
 #include "can/dronecan/transport.hpp"
 
@@ -98,7 +99,6 @@ struct ArmingStatus {
   std::uint8_t status = kDisarmed;
 };
 
-using Payload = std::array<std::uint8_t, kMaxTransferPayload>;
 
 // Encoders: payload bytes written to `out`, or nullopt (RawCommand with count > kMaxCmd).
 std::optional<std::size_t> encode(const RawCommand& msg, Payload& out) noexcept;
@@ -106,11 +106,14 @@ std::optional<std::size_t> encode(const EscStatus& msg, Payload& out) noexcept;
 std::optional<std::size_t> encode(const NodeStatus& msg, Payload& out) noexcept;
 std::optional<std::size_t> encode(const ArmingStatus& msg, Payload& out) noexcept;
 
-enum class DecodeStatus : std::int8_t { ok = 0, wrong_length = -1, unknown_type = -2 };
+
 
 DecodeStatus decode(std::span<const std::uint8_t> payload, RawCommand& out) noexcept;
 DecodeStatus decode(std::span<const std::uint8_t> payload, EscStatus& out) noexcept;
 DecodeStatus decode(std::span<const std::uint8_t> payload, NodeStatus& out) noexcept;
+// NodeStatus as a field of another type (GetNodeInfo's response): its 56 bits.
+void write_fields(BitWriter& w, const NodeStatus& msg) noexcept;
+void read_fields(BitReader& r, NodeStatus& out) noexcept;
 DecodeStatus decode(std::span<const std::uint8_t> payload, ArmingStatus& out) noexcept;
 
 // Any of the bench's DroneCAN messages.

@@ -11,7 +11,7 @@ namespace adrc::can::dronecan {
 std::uint64_t RxCounters::rejected_frames() const noexcept {
   return not_extended + fd_frame + empty_frame + not_addressed + unaccepted_type +
          anonymous_multi_frame + missed_start + wrong_toggle + unexpected_transfer_id +
-         short_first_frame + payload_overflow + bad_crc + sessions_full;
+         short_first_frame + payload_overflow + bad_crc + sessions_full + anonymous_service;
 }
 
 Reassembler::Reassembler(const ReassemblerConfig& config) : config_(config) {
@@ -68,6 +68,9 @@ RxStatus Reassembler::reject(RxStatus status) noexcept {
       break;
     case RxStatus::sessions_full:
       ++counters_.sessions_full;
+      break;
+    case RxStatus::anonymous_service:
+      ++counters_.anonymous_service;
       break;
     case RxStatus::discarded:
       ++counters_.discarded;
@@ -134,6 +137,12 @@ void Reassembler::expire(std::uint64_t now_us) noexcept {
   }
 }
 
+bool Reassembler::set_local_node_id(std::uint8_t node_id) noexcept {
+  if (node_id > kMaxNodeId) return false;
+  config_.local_node_id = node_id;
+  return true;
+}
+
 std::size_t Reassembler::sessions_in_use() const noexcept {
   return static_cast<std::size_t>(
       std::count_if(sessions_.begin(), sessions_.end(), [](const Session& s) { return s.in_use; }));
@@ -147,6 +156,9 @@ RxStatus Reassembler::accept(const Frame& frame, std::uint64_t timestamp_us,
   if (frame.len == 0 || frame.len > kClassicMaxLen) return reject(RxStatus::empty_frame);
 
   const CanId id = parse_can_id(frame.id);
+  if (id.kind != TransferKind::message && id.source_node == 0) {
+    return reject(RxStatus::anonymous_service);
+  }
   if (id.kind != TransferKind::message && config_.local_node_id != 0 &&
       id.destination_node != config_.local_node_id) {
     return reject(RxStatus::not_addressed);
@@ -277,6 +289,8 @@ const char* to_string(RxStatus status) noexcept {
       return "bad_crc";
     case RxStatus::sessions_full:
       return "sessions_full";
+    case RxStatus::anonymous_service:
+      return "anonymous_service";
   }
   return "unknown";
 }

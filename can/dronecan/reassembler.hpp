@@ -18,7 +18,7 @@
 // and counted as `timeout` by expire() or when its slot or key is needed again. Timestamps that
 // go backwards (log replay) count as no time elapsed.
 //
-// Memory: sizeof(Reassembler) is about kSessions * (kMaxTransferPayload + 32) bytes (~5 KiB):
+// Memory: sizeof(Reassembler) is about kSessions * (kMaxTransferPayload + 72) bytes (~15 KiB):
 // fixed, no heap. Complexity: O(kSessions) per frame. Not thread safe; one owner.
 #pragma once
 
@@ -65,6 +65,7 @@ enum class RxStatus : std::int8_t {
   payload_overflow = -12,        // longer than the type's maximum or kMaxTransferPayload
   bad_crc = -13,
   sessions_full = -14,  // no free session for a new multi-frame transfer
+  anonymous_service = -15,  // service frame from source 0: only messages may be anonymous
 };
 
 struct RxCounters {
@@ -87,6 +88,7 @@ struct RxCounters {
   std::uint64_t payload_overflow = 0;
   std::uint64_t bad_crc = 0;
   std::uint64_t sessions_full = 0;
+  std::uint64_t anonymous_service = 0;
   // Earlier transfers given up (in addition to the current frame's status):
   std::uint64_t incomplete = 0;  // a new start arrived before the end
   std::uint64_t timeout = 0;     // stale for longer than the timeout
@@ -107,7 +109,8 @@ using AcceptFn = std::optional<AcceptedType> (*)(std::uint16_t data_type_id,
 struct ReassemblerConfig {
   AcceptFn accept = nullptr;             // required
   std::uint64_t timeout_us = 2'000'000;  // stale-transfer timeout, 1 ms .. 60 s
-  // Services addressed to other nodes are rejected unless this is 0 (promiscuous monitor).
+  // Services addressed to other nodes are rejected (not_addressed) unless this is 0: a monitor,
+  // or a node still without an ID, sees every service transfer.
   std::uint8_t local_node_id = 0;
 };
 
@@ -124,6 +127,11 @@ class Reassembler {
 
   // Drops sessions stale at now_us (each counted as timeout). RT-safe, O(kSessions).
   void expire(std::uint64_t now_us) noexcept;
+
+  // The node ID services must be addressed to from now on (a node that was just allocated
+  // one); 0 passes every service again. Values above 127 are ignored (returns false). RT-safe.
+  bool set_local_node_id(std::uint8_t node_id) noexcept;
+  std::uint8_t local_node_id() const noexcept { return config_.local_node_id; }
 
   const RxCounters& counters() const noexcept { return counters_; }
   std::size_t sessions_in_use() const noexcept;

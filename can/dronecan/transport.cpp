@@ -58,25 +58,6 @@ CanId parse_can_id(std::uint32_t raw) noexcept {
   return id;
 }
 
-int TransferIdTable::next(std::uint16_t data_type_id, TransferKind kind, std::uint8_t source_node,
-                          std::uint8_t destination_node) noexcept {
-  for (std::size_t i = 0; i < used_; ++i) {
-    Slot& s = slots_[i];
-    if (s.data_type_id == data_type_id && s.kind == kind && s.source_node == source_node &&
-        s.destination_node == destination_node) {
-      const int tid = s.next_transfer_id;
-      s.next_transfer_id = static_cast<std::uint8_t>((tid + 1) % kTransferIdModulo);
-      return tid;
-    }
-  }
-  if (used_ == slots_.size()) {
-    ++full_count_;
-    return -1;
-  }
-  slots_[used_++] = Slot{data_type_id, kind, source_node, destination_node, 1};
-  return 0;
-}
-
 TxStatus encode_transfer(const TxTransfer& t, std::span<const std::uint8_t> payload,
                          TxFrames& out) noexcept {
   out.count = 0;
@@ -135,6 +116,27 @@ TxStatus encode_transfer(const TxTransfer& t, std::span<const std::uint8_t> payl
   return TxStatus::ok;
 }
 
+std::uint16_t anonymous_discriminator(std::span<const std::uint8_t> payload) noexcept {
+  return static_cast<std::uint16_t>((crc16_ccitt_false(payload) >> 1) & 0x3FFFu);
+}
+
+TxStatus encode_anonymous_transfer(std::uint16_t data_type_id, std::uint8_t priority,
+                                   std::uint16_t discriminator, std::uint8_t transfer_id,
+                                   std::span<const std::uint8_t> payload, Frame& out) noexcept {
+  if (priority > kMaxPriority) return TxStatus::invalid_priority;
+  if (data_type_id > 0x3u) return TxStatus::invalid_data_type_id;
+  if (discriminator > 0x3FFFu) return TxStatus::invalid_discriminator;
+  if (transfer_id >= kTransferIdModulo) return TxStatus::invalid_transfer_id;
+  if (payload.size() > kSingleFramePayload) return TxStatus::payload_too_long;
+  out = Frame{};
+  out.id = compose_anonymous_message_id(priority, discriminator, data_type_id);
+  out.extended = true;
+  std::copy(payload.begin(), payload.end(), out.data.begin());
+  out.data[payload.size()] = make_tail({true, true, false, transfer_id});
+  out.len = static_cast<std::uint8_t>(payload.size() + 1);
+  return TxStatus::ok;
+}
+
 const char* to_string(TxStatus status) noexcept {
   switch (status) {
     case TxStatus::ok:
@@ -149,6 +151,8 @@ const char* to_string(TxStatus status) noexcept {
       return "invalid transfer ID (allowed 0..31)";
     case TxStatus::payload_too_long:
       return "payload too long";
+    case TxStatus::invalid_discriminator:
+      return "invalid anonymous discriminator (allowed 0..0x3FFF)";
   }
   return "unknown";
 }

@@ -12,7 +12,15 @@
 // following frames 7 payload bytes each, the last frame is not padded; the toggle bit starts at
 // 0 and alternates. See crc.hpp for the CRC.
 //
-// Memory: TxFrames holds kMaxTxFrames frames (~1.5 KiB); TransferIdTable kTransferIdSlots slots.
+// Anonymous messages (a node without a node ID, e.g. asking for one with
+// uavcan.protocol.dynamic_node_id.Allocation) are single-frame only; their 14-bit discriminator
+// should differ between senders: anonymous_discriminator() derives it from the payload's CRC as
+// libcanard does, so that two allocatees whose frames share an ID also share the payload (equal
+// frames merge on the wire instead of corrupting each other).
+// Service transfers: the request's transfer ID comes from the requester's table, keyed by
+// (service type, request kind, requester, server); the response repeats it.
+//
+// Memory: TxFrames holds kMaxTxFrames frames (~4 KiB); BasicTransferIdTable<N> N slots of 6 bytes.
 // Every function is noexcept, allocation free and real-time safe unless stated otherwise.
 #pragma once
 
@@ -28,9 +36,10 @@ namespace adrc::can::dronecan {
 inline constexpr std::uint8_t kMaxPriority = 31;       // 0 is the highest priority
 inline constexpr std::uint8_t kMaxNodeId = 127;        // node IDs 1..127; 0 = anonymous/broadcast
 inline constexpr std::uint8_t kTransferIdModulo = 32;  // 5-bit transfer ID
-// Largest transfer payload this core sends or reassembles [bytes]. The bench's largest type,
-// RawCommand with 20 ESCs, needs 35.
-inline constexpr std::size_t kMaxTransferPayload = 128;
+// Largest transfer payload this core sends or reassembles [bytes]. The bench's largest message,
+// RawCommand with 20 ESCs, needs 35; the largest standard service payloads the tools exchange,
+// uavcan.protocol.GetNodeInfo's response and param.GetSet's, need 376 and 370 (services.hpp).
+inline constexpr std::size_t kMaxTransferPayload = 384;
 inline constexpr std::size_t kSingleFramePayload = 7;
 inline constexpr std::size_t kFirstFramePayload = 5;  // after the 2-byte CRC
 // Frames for kMaxTransferPayload: 1 + ceil((128 - 5) / 7).
@@ -79,16 +88,35 @@ inline constexpr Tail parse_tail(std::uint8_t byte) noexcept {
               static_cast<std::uint8_t>(byte & 0x1Fu)};
 }
 
-// Sending-side transfer-ID bookkeeping: a fixed table keyed by (data type, kind, source,
-// destination); each key's transfer ID starts at 0 and increments mod 32 per transfer.
-class TransferIdTable {
+// Sending-side transfer-ID bookkeeping: a fixed table of Slots keys (data type, kind, source,
+// destination); each key's transfer ID starts at 0 and increments mod 32 per transfer (so a
+// receiver never sees a key's transfer ID skip one: libcanard drops a multi-frame transfer whose
+// ID is one ahead of the expected one).
+template <std::size_t Slots>
+class BasicTransferIdTable {
  public:
-  static constexpr std::size_t kTransferIdSlots = 16;
+  static constexpr std::size_t kTransferIdSlots = Slots;
 
   // The transfer ID to use for the next transfer of this key (and advances it), or -1 when the
-  // table is full (counted in full_count()). O(kTransferIdSlots).
+  // table is full (counted in full_count()). RT-safe, O(Slots).
   int next(std::uint16_t data_type_id, TransferKind kind, std::uint8_t source_node,
-           std::uint8_t destination_node = 0) noexcept;
+           std::uint8_t destination_node = 0) noexcept {
+    for (std::size_t i = 0; i < used_; ++i) {
+      Slot& s = slots_[i];
+      if (s.data_type_id == data_type_id && s.kind == kind && s.source_node == source_node &&
+          s.destination_node == destination_node) {
+        const int tid = s.next_transfer_id;
+        s.next_transfer_id = static_cast<std::uint8_t>((tid + 1) % kTransferIdModulo);
+        return tid;
+      }
+    }
+    if (used_ == slots_.size()) {
+      ++full_count_;
+      return -1;
+    }
+    slots_[used_++] = Slot{data_type_id, kind, source_node, destination_node, 1};
+    return 0;
+  }
   std::size_t used() const noexcept { return used_; }
   std::uint64_t full_count() const noexcept { return full_count_; }
 
@@ -100,10 +128,15 @@ class TransferIdTable {
     std::uint8_t destination_node;
     std::uint8_t next_transfer_id;
   };
-  std::array<Slot, kTransferIdSlots> slots_{};
+  std::array<Slot, Slots> slots_{};
   std::size_t used_ = 0;
   std::uint64_t full_count_ = 0;
 };
+
+// A node's broadcasts (a handful of message types).
+using TransferIdTable = BasicTransferIdTable<16>;
+// A service client's requests: one key per (service type, server) it talks to.
+using ServiceTransferIdTable = BasicTransferIdTable<256>;
 
 // What to send: one transfer.
 struct TxTransfer {
@@ -123,6 +156,7 @@ enum class TxStatus : std::int8_t {
   invalid_data_type_id = -3,
   invalid_transfer_id = -4,
   payload_too_long = -5,
+  invalid_discriminator = -6,  // anonymous: above 14 bits
 };
 
 struct TxFrames {
@@ -132,9 +166,20 @@ struct TxFrames {
 };
 
 // Splits one transfer into classic extended frames (out.count frames; 0 on error).
-// O(payload size). Anonymous transfers are not sent by this core.
+// O(payload size). RT-safe. Anonymous messages: encode_anonymous_transfer.
 TxStatus encode_transfer(const TxTransfer& transfer, std::span<const std::uint8_t> payload,
                          TxFrames& out) noexcept;
+
+// The 14-bit discriminator of an anonymous frame carrying `payload`: bits 14..1 of the payload's
+// CRC-16-CCITT-FALSE (libcanard's choice). RT-safe.
+std::uint16_t anonymous_discriminator(std::span<const std::uint8_t> payload) noexcept;
+
+// One anonymous message frame (source 0): `payload` of at most 7 bytes, data_type_id 0..3 (its
+// two low bits are all the ID carries), discriminator 0..0x3FFF. `out` untouched on error.
+// RT-safe.
+TxStatus encode_anonymous_transfer(std::uint16_t data_type_id, std::uint8_t priority,
+                                   std::uint16_t discriminator, std::uint8_t transfer_id,
+                                   std::span<const std::uint8_t> payload, Frame& out) noexcept;
 
 const char* to_string(TxStatus status) noexcept;
 
