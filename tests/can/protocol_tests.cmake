@@ -3,6 +3,8 @@ add_executable(test_can_protocol
   ${CMAKE_CURRENT_LIST_DIR}/test_dronecan_codec.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_dronecan_transfer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_dronecan_services.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/test_dronecan_service_client.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/test_dronecan_allocation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_bench_frames.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_busload.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_candump_parse.cpp
