@@ -248,6 +248,10 @@ void NodeIdAllocator::on_node_info(std::uint8_t node_id, const UniqueId& unique_
   record_seen(node_id, unique_id, AllocationEntry::Origin::identified);
 }
 
+void NodeIdAllocator::identify_later(std::uint8_t node_id) noexcept {
+  if (node_id <= kMaxNodeId) identifying_.reset(node_id);
+}
+
 void NodeIdAllocator::on_node_info_failed(std::uint8_t node_id) noexcept {
   record_seen(node_id, UniqueId{}, AllocationEntry::Origin::mock);
 }

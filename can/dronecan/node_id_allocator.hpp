@@ -172,6 +172,8 @@ class NodeIdAllocator {
   void on_node_info(std::uint8_t node_id, const UniqueId& unique_id) noexcept;
   // It did not answer any attempt: a mock entry.
   void on_node_info_failed(std::uint8_t node_id) noexcept;
+  // The caller could not ask now (no free call slot): hand it out again later.
+  void identify_later(std::uint8_t node_id) noexcept;
 
   // Occupied: in the table, seen on the bus, the allocator's own ID, 0, 126 and 127.
   bool occupied(std::uint8_t node_id) const noexcept;

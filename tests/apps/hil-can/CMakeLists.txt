@@ -17,3 +17,21 @@ target_compile_definitions(test_hil_can_status_vcan PRIVATE HIL_CAN_EXE="$<TARGE
 add_dependencies(test_hil_can_status_vcan hil-can)
 adrc_target_defaults(test_hil_can_status_vcan)
 adrc_gtest(test_hil_can_status_vcan LABELS vcan process)
+
+# An ESC-like DroneCAN node (anonymous then allocated, parameters, save, restart, esc.Status)
+# for the bus tests of hil-can's DroneCAN commands.
+add_executable(dronecan_test_node dronecan_test_node.cpp)
+target_link_libraries(dronecan_test_node PRIVATE can)
+adrc_target_defaults(dronecan_test_node)
+
+# hil-can dna / nodes / param / restart / esc-test on a vcan bus, against allocatees driven by the
+# test and dronecan_test_node processes (label vcan).
+add_executable(test_hil_can_dronecan_vcan test_hil_can_dronecan_vcan.cpp)
+target_link_libraries(test_hil_can_dronecan_vcan PRIVATE adrc_can_test_support adrc_test_process
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_hil_can_dronecan_vcan PRIVATE
+  HIL_CAN_EXE="$<TARGET_FILE:hil-can>"
+  DRONECAN_TEST_NODE="$<TARGET_FILE:dronecan_test_node>")
+add_dependencies(test_hil_can_dronecan_vcan hil-can dronecan_test_node)
+adrc_target_defaults(test_hil_can_dronecan_vcan)
+adrc_gtest(test_hil_can_dronecan_vcan LABELS vcan process PROPERTIES TIMEOUT 120)
