@@ -1,7 +1,10 @@
 # fuzz: libFuzzer targets for every decoder of the CAN protocol core (clang only, built when
 # ADRC_BUILD_FUZZERS=ON, as scripts/test does in its ASan + UBSan build).
 #   fuzz_reassembler      DroneCAN reception: any frame sequence -> reassembler -> decoders
-#   fuzz_dronecan_codec   DSDL payload decoders, float16, bit codec, transport split/reassemble
+#                         (messages, services for one node, anonymous frames)
+#   fuzz_dronecan_codec   DSDL payload decoders (bench messages, uavcan.protocol types and
+#                         services), float16, bit codec, transport and anonymous round trips
+#   fuzz_dronecan_nodes   node-ID allocator, allocatee, service client and server: any events
 #   fuzz_bench_frames     bench frame decoders (+ re-encode fixed point, IMU pairing)
 #   fuzz_candump_parse    candump text parser (+ format/parse round trip)
 # Each is registered as a short ctest smoke run (label fuzz) on seeds made from the reference
@@ -10,7 +13,7 @@ if(NOT ADRC_BUILD_FUZZERS)
   return()
 endif()
 
-set(ADRC_FUZZ_TARGETS reassembler dronecan_codec bench_frames candump_parse)
+set(ADRC_FUZZ_TARGETS reassembler dronecan_codec dronecan_nodes bench_frames candump_parse)
 set(ADRC_FUZZ_SMOKE_RUNS 20000 CACHE STRING "libFuzzer -runs of each ctest fuzz smoke test")
 
 # The protocol core again, with coverage instrumentation for libFuzzer (the `can` target itself

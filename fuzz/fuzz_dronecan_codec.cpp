@@ -1,12 +1,15 @@
-// Fuzzes the DroneCAN serialization: message decoders on any payload (and the decode ->
-// encode -> decode fixed point), float16 conversions, and the transport round trip: any payload
-// split into frames by encode_transfer reassembles to the same bytes.
+// Fuzzes the DroneCAN serialization: message, protocol and service decoders on any payload (and
+// the decode -> encode -> decode fixed point), float16 conversions, and the transport round
+// trips: any payload split into frames by encode_transfer reassembles to the same bytes, any
+// payload of up to 7 bytes as an anonymous frame arrives as the same anonymous transfer.
 #include <cstdint>
 #include <cstring>
 
 #include "can/dronecan/bit_codec.hpp"
 #include "can/dronecan/float16.hpp"
 #include "can/dronecan/messages.hpp"
+#include "can/dronecan/param.hpp"
+#include "can/dronecan/protocol_types.hpp"
 #include "can/dronecan/reassembler.hpp"
 #include "fuzz_input.hpp"
 
@@ -43,7 +46,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::uint8_t* payload = data + 4;
   const std::size_t len = size - 4;
 
-  switch (selector % 4) {
+  switch (selector % 16) {
     case 0:
       decode_fixed_point<dc::RawCommand>(payload, len);
       break;
@@ -53,9 +56,60 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case 2:
       decode_fixed_point<dc::NodeStatus>(payload, len);
       break;
-    default:
+    case 3:
       decode_fixed_point<dc::ArmingStatus>(payload, len);
       break;
+    case 4:
+      decode_fixed_point<dc::Allocation>(payload, len);
+      break;
+    case 5:
+      decode_fixed_point<dc::LogMessage>(payload, len);
+      break;
+    case 6:
+      decode_fixed_point<dc::GetNodeInfo::Request>(payload, len);
+      break;
+    case 7:
+      decode_fixed_point<dc::GetNodeInfo::Response>(payload, len);
+      break;
+    case 8:
+      decode_fixed_point<dc::RestartNode::Request>(payload, len);
+      break;
+    case 9:
+      decode_fixed_point<dc::RestartNode::Response>(payload, len);
+      break;
+    case 10:
+      decode_fixed_point<dc::GetSet::Request>(payload, len);
+      break;
+    case 11:
+      decode_fixed_point<dc::GetSet::Response>(payload, len);
+      break;
+    case 12:
+      decode_fixed_point<dc::ExecuteOpcode::Request>(payload, len);
+      break;
+    case 13:
+      decode_fixed_point<dc::ExecuteOpcode::Response>(payload, len);
+      break;
+    default:  // the same bytes through every decoder: none may crash
+      decode_fixed_point<dc::GetSet::Response>(payload, len);
+      decode_fixed_point<dc::GetNodeInfo::Response>(payload, len);
+      decode_fixed_point<dc::LogMessage>(payload, len);
+      break;
+  }
+
+  // Anonymous frames: any payload of up to 7 bytes round-trips as an anonymous transfer.
+  if (len <= dc::kSingleFramePayload) {
+    adrc::can::Frame f;
+    const std::uint16_t disc = dc::anonymous_discriminator({payload, len});
+    ADRC_FUZZ_CHECK(disc <= 0x3FFF);
+    ADRC_FUZZ_CHECK(dc::encode_anonymous_transfer(selector & 3, priority, disc, tid, {payload, len}, f) ==
+                    dc::TxStatus::ok);
+    ADRC_FUZZ_CHECK(adrc::can::frame_is_valid(f));
+    dc::Reassembler rx(dc::ReassemblerConfig{accept_all, 2'000'000, 0});
+    dc::RxTransfer got;
+    ADRC_FUZZ_CHECK(rx.accept(f, 0, got) == dc::RxStatus::complete);
+    ADRC_FUZZ_CHECK(got.anonymous && got.source_node == 0 && got.data_type_id == (selector & 3));
+    ADRC_FUZZ_CHECK(got.payload.size() == len &&
+                    (len == 0 || std::memcmp(got.payload.data(), payload, len) == 0));
   }
 
   // float16: every non-NaN half survives the trip through float.

@@ -10,6 +10,8 @@
 #include "can/bench_frames.hpp"
 #include "can/candump_parse.hpp"
 #include "can/dronecan/messages.hpp"
+#include "can/dronecan/param.hpp"
+#include "can/dronecan/protocol_types.hpp"
 #include "fuzz_input.hpp"
 #include "golden_frames.hpp"
 
@@ -52,6 +54,33 @@ Bytes text(const std::string& s) {
   return {s.begin(), s.end()};
 }
 
+adrc::can::Frame ext(std::uint32_t id, const Bytes& data) {
+  adrc::can::Frame f;
+  f.id = id;
+  f.extended = true;
+  f.len = static_cast<std::uint8_t>(data.size());
+  std::copy(data.begin(), data.end(), f.data.begin());
+  return f;
+}
+
+template <class T>
+Bytes payload_of(const T& msg) {
+  dc::Payload p;
+  const std::size_t n = *dc::encode(msg, p);
+  return {p.begin(), p.begin() + static_cast<std::ptrdiff_t>(n)};
+}
+
+// Frames of a service transfer from `from` to `to`.
+template <class T>
+std::vector<adrc::can::Frame> service_frames(const T& msg, std::uint16_t type, std::uint64_t sig,
+                                             dc::TransferKind kind, std::uint8_t from,
+                                             std::uint8_t to) {
+  const Bytes p = payload_of(msg);
+  dc::TxFrames tx;
+  dc::encode_transfer({type, sig, 24, kind, from, to, 3}, p, tx);
+  return {tx.view().begin(), tx.view().end()};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -87,6 +116,36 @@ int main(int argc, char** argv) {
   rx_seeds.push_back(
       records({status20[0], status21[0], status20[1], status21[1], status21[2], status20[2]}));
   rx_seeds.push_back(records(raw8));
+  // The allocation exchange of the DroneCAN specification (anonymous requests, multi-frame
+  // answers), and service transfers to and from node 42.
+  rx_seeds.push_back(records({
+      ext(0x1EEE8100, {0x01, 0x44, 0xC0, 0x8B, 0x63, 0x5E, 0x05, 0xC0}),
+      ext(0x1E000101, {0x00, 0x44, 0xC0, 0x8B, 0x63, 0x5E, 0x05, 0xC0}),
+      ext(0x1EEBE500, {0x00, 0xF4, 0xBC, 0x10, 0x96, 0xDF, 0x11, 0xC1}),
+      ext(0x1E000101, {0x05, 0xB0, 0x00, 0x44, 0xC0, 0x8B, 0x63, 0x81}),
+      ext(0x1E000101, {0x5E, 0x05, 0xF4, 0xBC, 0x10, 0x96, 0xDF, 0x21}),
+      ext(0x1E000101, {0x11, 0x41}),
+      ext(0x1E41E100, {0x00, 0xA8, 0xBA, 0x54, 0x47, 0xC2}),
+      ext(0x1E000101, {0x29, 0xBA, 0xFA, 0x44, 0xC0, 0x8B, 0x63, 0x82}),
+      ext(0x1E000101, {0x5E, 0x05, 0xF4, 0xBC, 0x10, 0x96, 0xDF, 0x22}),
+      ext(0x1E000101, {0x11, 0xA8, 0xBA, 0x54, 0x47, 0x42}),
+  }));
+  dc::GetSet::Request set;
+  set.value = dc::param::Value::integer(2);
+  set.name.assign("ESC_INDEX");
+  dc::GetSet::Response set_resp;
+  set_resp.value = set.value;
+  set_resp.name = set.name;
+  dc::GetNodeInfo::Response info;
+  info.name.assign("org.adrc-hil.test-esc");
+  rx_seeds.push_back(records(service_frames(set, dc::GetSet::kDataTypeId, dc::GetSet::kSignature,
+                                            dc::TransferKind::service_request, 127, 42)));
+  rx_seeds.push_back(records(service_frames(set_resp, dc::GetSet::kDataTypeId,
+                                            dc::GetSet::kSignature,
+                                            dc::TransferKind::service_response, 43, 42)));
+  rx_seeds.push_back(records(service_frames(info, dc::GetNodeInfo::kDataTypeId,
+                                            dc::GetNodeInfo::kSignature,
+                                            dc::TransferKind::service_response, 43, 42)));
   write(root / "reassembler", rx_seeds);
 
   // Payloads: selector (type), priority, node, transfer ID, payload.
@@ -102,7 +161,54 @@ int main(int argc, char** argv) {
   Bytes b = {1, 16, 20, 0};
   b.insert(b.end(), p.begin(), p.begin() + static_cast<std::ptrdiff_t>(status_len));
   codec_seeds.push_back(b);
+  const auto add = [&](std::uint8_t selector, const Bytes& p) {
+    Bytes c = {selector, 24, 42, 1};
+    c.insert(c.end(), p.begin(), p.end());
+    codec_seeds.push_back(c);
+  };
+  dc::Allocation alloc;
+  alloc.node_id = 125;
+  alloc.unique_id.assign(Bytes{0x44, 0xC0, 0x8B, 0x63, 0x5E, 0x05, 0xF4, 0xBC, 0x10, 0x96, 0xDF,
+                               0x11, 0xA8, 0xBA, 0x54, 0x47});
+  add(4, payload_of(alloc));
+  dc::LogMessage log_msg;
+  log_msg.level = dc::LogMessage::kWarning;
+  log_msg.source.assign("esc");
+  log_msg.text.assign("overtemperature");
+  add(5, payload_of(log_msg));
+  add(6, {});
+  add(7, payload_of(info));
+  add(8, payload_of(dc::RestartNode::Request{}));
+  add(9, payload_of(dc::RestartNode::Response{true}));
+  add(10, payload_of(set));
+  dc::GetSet::Request set_str;
+  set_str.value = *dc::param::Value::string("front-left");
+  set_str.name.assign("LABEL");
+  add(10, payload_of(set_str));
+  add(11, payload_of(set_resp));
+  add(12, payload_of(dc::ExecuteOpcode::Request{}));
+  add(13, payload_of(dc::ExecuteOpcode::Response{0, true}));
   write(root / "dronecan_codec", codec_seeds);
+
+  // Node events (fuzz_dronecan_nodes): op, time step, arguments.
+  std::vector<Bytes> node_seeds;
+  const Bytes uid = {0x44, 0xC0, 0x8B, 0x63, 0x5E, 0x05, 0xF4, 0xBC,
+                     0x10, 0x96, 0xDF, 0x11, 0xA8, 0xBA, 0x54, 0x47};
+  Bytes exchange;
+  const auto stage = [&](std::uint8_t flags, std::size_t offset, std::size_t n) {
+    exchange.insert(exchange.end(), {0, 10, flags, 0, static_cast<std::uint8_t>(n)});
+    exchange.insert(exchange.end(), uid.begin() + static_cast<std::ptrdiff_t>(offset),
+                    uid.begin() + static_cast<std::ptrdiff_t>(offset + n));
+  };
+  stage(3, 0, 6);
+  stage(1, 6, 6);
+  stage(1, 12, 4);
+  node_seeds.push_back(exchange);
+  // NodeStatus from 42, identification, then the allocatee hearing its own prefix and polling.
+  node_seeds.push_back({1, 1, 42, 2, 1, 1, 0xAA, 0xBB, 4, 250, 4, 250, 3, 1, 0, 6, 1, 4, 100});
+  // Client calls, answers and timeouts.
+  node_seeds.push_back({5, 0, 1, 42, 0, 6, 1, 2, 1, 42, 1, 0, 0, 7, 20, 7, 20, 7, 20});
+  write(root / "dronecan_nodes", node_seeds);
 
   // Bench frames.
   std::vector<adrc::can::Frame> bench_frames(5);

@@ -214,7 +214,8 @@ void NodeIdAllocator::on_node_status(std::uint8_t node_id) noexcept {
 
 std::optional<std::uint8_t> NodeIdAllocator::next_node_to_identify() noexcept {
   if (!config_.identify_unknown_nodes) return std::nullopt;
-  for (std::size_t id = 1; id <= kMaxNodeId; ++id) {
+  // 126 and 127 are never handed out: nothing to record for them.
+  for (std::size_t id = 1; id <= kMaxDynamicNodeId; ++id) {
     if (seen_.test(id) && !identifying_.test(id) && !table_.has_node(static_cast<std::uint8_t>(id))) {
       identifying_.set(id);
       return static_cast<std::uint8_t>(id);

@@ -164,8 +164,8 @@ class NodeIdAllocator {
   void on_node_status(std::uint8_t node_id) noexcept;
 
   // A node seen in NodeStatus without a table entry and not yet being identified (marked as
-  // being identified now), lowest ID first; nullopt when there is none (or identification is
-  // off). Ask it GetNodeInfo, then report with on_node_info / on_node_info_failed.
+  // being identified now), lowest ID first, 1..125 only (126 and 127 are never handed out);
+  // nullopt when there is none (or identification is off). Ask it GetNodeInfo, then report with on_node_info / on_node_info_failed.
   std::optional<std::uint8_t> next_node_to_identify() noexcept;
   // Its GetNodeInfo answer: recorded with its unique ID (a zero or already recorded unique ID
   // makes a mock entry: the ID is occupied all the same).
