@@ -49,120 +49,127 @@ const char* to_string(Value::Tag tag) noexcept {
   return "unknown";
 }
 
-bool same(const Value& a, const Value& b) noexcept {
-  if (a.tag != b.tag) return false;
-  switch (a.tag) {
-    case Value::Tag::empty:
-      return true;
-    case Value::Tag::integer:
+namespace {
+
+// Tags 0..2 mean the same in both unions (empty, integer, real).
+template <class V>
+bool same_numeric(const V& a, const V& b) noexcept {
+  switch (static_cast<std::uint8_t>(a.tag)) {
+    case 1:
       return a.integer_value == b.integer_value;
-    case Value::Tag::real:
+    case 2:
       return std::bit_cast<std::uint32_t>(a.real_value) ==
              std::bit_cast<std::uint32_t>(b.real_value);
-    case Value::Tag::boolean:
-      return a.boolean_value == b.boolean_value;
-    case Value::Tag::string:
-      return a.string_value == b.string_value;
+    default:
+      return true;
   }
-  return false;
+}
+
+}  // namespace
+
+bool same(const Value& a, const Value& b) noexcept {
+  if (a.tag != b.tag) return false;
+  if (a.tag == Value::Tag::boolean) return a.boolean_value == b.boolean_value;
+  if (a.tag == Value::Tag::string) return a.string_value == b.string_value;
+  return same_numeric(a, b);
 }
 
 bool same(const NumericValue& a, const NumericValue& b) noexcept {
-  if (a.tag != b.tag) return false;
-  switch (a.tag) {
-    case NumericValue::Tag::empty:
-      return true;
-    case NumericValue::Tag::integer:
-      return a.integer_value == b.integer_value;
-    case NumericValue::Tag::real:
-      return std::bit_cast<std::uint32_t>(a.real_value) ==
-             std::bit_cast<std::uint32_t>(b.real_value);
-  }
-  return false;
+  return a.tag == b.tag && same_numeric(a, b);
 }
 
 }  // namespace param
 
 namespace {
+
 constexpr unsigned kIndexBits = 13;
 constexpr unsigned kArgumentBits = 48;
+
+// The alternatives Value and NumericValue share, with the same tags: 0 empty, 1 int64,
+// 2 float32. Writes / reads them; false for any other tag.
+template <class V>
+bool write_numeric(BitWriter& w, const V& v) noexcept {
+  switch (static_cast<std::uint8_t>(v.tag)) {
+    case 0:
+      return true;
+    case 1:
+      w.write_signed(v.integer_value, 64);
+      return true;
+    case 2:
+      w.write_float32(v.real_value);
+      return true;
+    default:
+      return false;
+  }
+}
+
+template <class V>
+bool read_numeric(BitReader& r, V& v) noexcept {
+  switch (static_cast<std::uint8_t>(v.tag)) {
+    case 0:
+      return true;
+    case 1:
+      v.integer_value = r.read_signed(64);
+      return true;
+    case 2:
+      v.real_value = r.read_float32();
+      return true;
+    default:
+      return false;
+  }
+}
+
+// The union tag (tag_bits wide, at most max_tag): wrong_length past the end, bad_union_tag
+// beyond the union's fields.
+template <class V>
+DecodeStatus read_tag(BitReader& r, V& v, unsigned tag_bits, std::uint8_t max_tag) noexcept {
+  v = V{};
+  const auto tag = static_cast<std::uint8_t>(r.read_unsigned(tag_bits));
+  if (!r.ok()) return DecodeStatus::wrong_length;
+  if (tag > max_tag) return DecodeStatus::bad_union_tag;
+  v.tag = static_cast<typename V::Tag>(tag);
+  return DecodeStatus::ok;
+}
+
 }  // namespace
 
 bool write_fields(BitWriter& w, const param::Value& v) noexcept {
   using Tag = param::Value::Tag;
   w.write_unsigned(static_cast<std::uint8_t>(v.tag), param::Value::kTagBits);
-  switch (v.tag) {
-    case Tag::empty:
-      break;
-    case Tag::integer:
-      w.write_signed(v.integer_value, 64);
-      break;
-    case Tag::real:
-      w.write_float32(v.real_value);
-      break;
-    case Tag::boolean:
-      w.write_unsigned(v.boolean_value, 8);
-      break;
-    case Tag::string:
-      return write_array(w, v.string_value, false);
-    default:
-      return false;  // a tag value outside the enum
+  if (v.tag == Tag::boolean) {
+    w.write_unsigned(v.boolean_value, 8);
+  } else if (v.tag == Tag::string) {
+    return write_array(w, v.string_value, false);
+  } else if (!write_numeric(w, v)) {
+    return false;  // a tag value outside the enum
   }
   return w.ok();
 }
 
 DecodeStatus read_fields(BitReader& r, param::Value& v) noexcept {
   using Tag = param::Value::Tag;
-  v = param::Value{};
-  const auto tag = static_cast<std::uint8_t>(r.read_unsigned(param::Value::kTagBits));
-  if (!r.ok()) return DecodeStatus::wrong_length;
-  if (tag > static_cast<std::uint8_t>(Tag::string)) return DecodeStatus::bad_union_tag;
-  v.tag = static_cast<Tag>(tag);
-  switch (v.tag) {
-    case Tag::empty:
-      break;
-    case Tag::integer:
-      v.integer_value = r.read_signed(64);
-      break;
-    case Tag::real:
-      v.real_value = r.read_float32();
-      break;
-    case Tag::boolean:
-      v.boolean_value = static_cast<std::uint8_t>(r.read_unsigned(8));
-      break;
-    case Tag::string:
-      return read_array(r, v.string_value, false);
+  const DecodeStatus s =
+      read_tag(r, v, param::Value::kTagBits, static_cast<std::uint8_t>(Tag::string));
+  if (s != DecodeStatus::ok) return s;
+  if (v.tag == Tag::string) return read_array(r, v.string_value, false);
+  if (v.tag == Tag::boolean) {
+    v.boolean_value = static_cast<std::uint8_t>(r.read_unsigned(8));
+  } else {
+    (void)read_numeric(r, v);
   }
   return r.ok() ? DecodeStatus::ok : DecodeStatus::wrong_length;
 }
 
 bool write_fields(BitWriter& w, const param::NumericValue& v) noexcept {
-  using Tag = param::NumericValue::Tag;
   w.write_unsigned(static_cast<std::uint8_t>(v.tag), param::NumericValue::kTagBits);
-  switch (v.tag) {
-    case Tag::empty:
-      break;
-    case Tag::integer:
-      w.write_signed(v.integer_value, 64);
-      break;
-    case Tag::real:
-      w.write_float32(v.real_value);
-      break;
-    default:
-      return false;
-  }
-  return w.ok();
+  return write_numeric(w, v) && w.ok();
 }
 
 DecodeStatus read_fields(BitReader& r, param::NumericValue& v) noexcept {
-  using Tag = param::NumericValue::Tag;
-  v = param::NumericValue{};
-  const auto tag = static_cast<std::uint8_t>(r.read_unsigned(param::NumericValue::kTagBits));
-  if (!r.ok()) return DecodeStatus::wrong_length;
-  if (tag > static_cast<std::uint8_t>(Tag::real)) return DecodeStatus::bad_union_tag;
-  v.tag = static_cast<Tag>(tag);
-  if (v.tag == Tag::integer) v.integer_value = r.read_signed(64);
-  if (v.tag == Tag::real) v.real_value = r.read_float32();
+  const DecodeStatus s = read_tag(r, v, param::NumericValue::kTagBits,
+                                  static_cast<std::uint8_t>(param::NumericValue::Tag::real));
+  if (s != DecodeStatus::ok) return s;
+  (void)read_numeric(r, v);
   return r.ok() ? DecodeStatus::ok : DecodeStatus::wrong_length;
 }
 

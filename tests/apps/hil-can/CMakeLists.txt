@@ -35,3 +35,9 @@ target_compile_definitions(test_hil_can_dronecan_vcan PRIVATE
 add_dependencies(test_hil_can_dronecan_vcan hil-can dronecan_test_node)
 adrc_target_defaults(test_hil_can_dronecan_vcan)
 adrc_gtest(test_hil_can_dronecan_vcan LABELS vcan process PROPERTIES TIMEOUT 120)
+
+# The pure parts of the DroneCAN commands (node table, parameter text, events; label unit).
+add_executable(test_hil_can_commands test_hil_can_commands.cpp)
+target_link_libraries(test_hil_can_commands PRIVATE hil_can_cli GTest::gtest_main)
+adrc_target_defaults(test_hil_can_commands)
+adrc_gtest(test_hil_can_commands LABELS unit)

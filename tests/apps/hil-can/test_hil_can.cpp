@@ -334,6 +334,47 @@ TEST(HilCanUsage, HelpAndBadUsage) {
   EXPECT_NE(run(hil_can() + " busload --bitrate 0").status, 0);
 }
 
+TEST(HilCanUsage, DronecanCommandsHaveHelpAndExit2OnBadUsage) {
+  for (const char* cmd : {"dna", "nodes", "param", "restart", "esc-test"}) {
+    const ProcessResult h = run(hil_can() + " " + cmd + " --help");
+    EXPECT_EQ(h.status, 0) << cmd;
+    EXPECT_NE(h.out.find("--node-id"), std::string::npos) << cmd << ": " << h.out;
+    EXPECT_EQ(run(hil_can() + " " + cmd).status, 2) << cmd << " without IFACE";
+  }
+  EXPECT_EQ(run(hil_can() + " param vcan0").status, 2);             // NODE is required
+  EXPECT_EQ(run(hil_can() + " param vcan0 0").status, 2);           // node 0 is not a node
+  EXPECT_EQ(run(hil_can() + " param vcan0 128").status, 2);
+  EXPECT_EQ(run(hil_can() + " restart vcan0 200").status, 2);
+  EXPECT_EQ(run(hil_can() + " nodes vcan0 --node-id 0").status, 2);
+  EXPECT_EQ(run(hil_can() + " dna vcan0 --attempts 9").status, 2);
+  EXPECT_EQ(run(hil_can() + " esc-test vcan0 20 0.1 1").status, 2);  // index 0..19
+  EXPECT_EQ(run(hil_can() + " esc-test vcan0 0 1.5 1").status, 2);   // throttle -1..1
+  EXPECT_EQ(run(hil_can() + " esc-test vcan0 0 0.1").status, 2);     // SECONDS is required
+  EXPECT_EQ(run(hil_can() + " esc-test vcan0 0 0.1 0").status, 2);
+  const ProcessResult both = run(hil_can() + " param nosuch0 5 --save --erase");
+  EXPECT_EQ(both.status, 2);
+  EXPECT_NE(both.err.find("--save and --erase"), std::string::npos) << both.err;
+}
+
+TEST(HilCanUsage, DronecanCommandsOnAMissingInterfaceAreClearErrors) {
+  // Exit 1 with what to do: no SocketCAN in this kernel, or no such interface where there is.
+  for (const std::string cmd : {"dna nosuch0", "nodes nosuch0", "param nosuch0 5",
+                                "restart nosuch0 5", "esc-test nosuch0 0 0.1 1"}) {
+    const ProcessResult r = run(hil_can() + " " + cmd);
+    EXPECT_EQ(r.status, 1) << cmd << ": " << r.err;
+    EXPECT_NE(r.err.find("nosuch0"), std::string::npos) << cmd << ": " << r.err;
+    EXPECT_NE(r.err.find("error: "), std::string::npos) << cmd << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << cmd << ": " << r.out;
+  }
+  // A corrupt allocation table stops the server before it joins the bus.
+  const std::string table = temp_path("corrupt.table");
+  std::ofstream(table) << "adrc-hil-dna-table 1\n125 zz allocated\nend 1\n";
+  const ProcessResult r = run(hil_can() + " dna nosuch0 --table " + table);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find(table + ":2: unique ID 'zz' is not 32 hex digits"), std::string::npos) << r.err;
+  std::remove(table.c_str());
+}
+
 TEST(HilCanStatus, NonCanAndMissingInterfacesAreClearErrors) {
   const ProcessResult lo = run(hil_can() + " status lo");
   EXPECT_EQ(lo.status, 2);
