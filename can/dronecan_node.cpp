@@ -39,7 +39,7 @@ DronecanNode::DronecanNode(const DronecanNodeOptions& options)
     : options_((check(options), options)),
       socket_(Socket::open(options.iface)),
       started_us_(now_us()),
-      next_node_status_us_(started_us_),
+      next_node_status_us_(started_us_ + options.first_node_status_delay_us),
       rx_(dc::ReassemblerConfig{dc::accept_node_types, 2'000'000, options.node_id}) {
   if (options.node_id != 0) {
     node_id_ = options.node_id;

@@ -6,8 +6,9 @@
 // - Node ID: 127 by default (126 and 127 are reserved for maintenance tools; 127 is the DroneCAN
 //   GUI tool's). 0 starts the node anonymous: it may then only send anonymous single frames
 //   (an allocatee's requests) until set_node_id().
-// - While it has an ID it broadcasts uavcan.protocol.NodeStatus at 1 Hz (the first at once) and
-//   answers uavcan.protocol.GetNodeInfo with its name, versions and unique ID.
+// - While it has an ID it broadcasts uavcan.protocol.NodeStatus at 1 Hz (the first at once, or
+//   after first_node_status_delay_us) and answers uavcan.protocol.GetNodeInfo with its name,
+//   versions and unique ID.
 // - A NodeStatus from another node with the same ID is counted (id_conflicts()): the commands
 //   stop with an error, as two nodes with one ID break transfers for both.
 // - Requests addressed to the node are served by services() (its ServiceServer); responses go
@@ -46,6 +47,10 @@ struct DronecanNodeOptions {
   bool serve_node_info = true;
   // NodeStatus.
   bool send_node_status = true;
+  // The first NodeStatus this long after start (0: at once). A tool that waits a NodeStatus
+  // period first hears a node that already has its ID before announcing itself, so that it is
+  // the newcomer, not the node already running, that sees the conflict.
+  std::uint64_t first_node_status_delay_us = 0;
   std::uint8_t health = dronecan::NodeStatus::kHealthOk;
   std::uint8_t mode = dronecan::NodeStatus::kModeOperational;
   std::uint16_t vendor_specific_status_code = 0;

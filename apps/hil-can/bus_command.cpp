@@ -40,6 +40,9 @@ std::unique_ptr<can::DronecanNode> open_node(const BusOptions& o, const std::str
   n.service_attempts = static_cast<std::uint8_t>(o.attempts);
   n.software_version.major = 0;
   n.software_version.minor = 1;
+  // Listen for a NodeStatus period before announcing: a node already using this ID is heard
+  // first, and it is this newcomer that reports the conflict.
+  n.first_node_status_delay_us = kFirstNodeStatusUs;
   return std::make_unique<can::DronecanNode>(n);
 }
 
@@ -66,6 +69,12 @@ int run_bus_command(const std::string& command, std::ostream& err,
     err << "hil-can " << command << ": error: " << e.what() << "\n";
     return 1;
   }
+}
+
+void warn_once_on_id_conflict(const can::DronecanNode& node, std::ostream& err, bool& warned) {
+  if (warned || node.id_conflicts() == 0) return;
+  warned = true;
+  err << "hil-can: warning: " << id_conflict_text(node) << "\n";
 }
 
 std::string id_conflict_text(const can::DronecanNode& node) {

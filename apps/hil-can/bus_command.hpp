@@ -24,6 +24,11 @@ struct BusOptions {
 // IFACE (positional, required), --node-id, --timeout-ms, --attempts.
 void add_bus_options(CLI::App* sub, BusOptions& o, unsigned default_node_id);
 
+// How long a command's node listens for another node with its ID [us] (a NodeStatus period and a
+// margin), and when it sends its own first NodeStatus: after the listening has been judged.
+inline constexpr std::uint64_t kListenBeforeAnnouncingUs = 1'100'000;
+inline constexpr std::uint64_t kFirstNodeStatusUs = kListenBeforeAnnouncingUs + 400'000;
+
 // The node the command runs as. Throws can::SocketError (missing interface, no SocketCAN...).
 std::unique_ptr<can::DronecanNode> open_node(const BusOptions& o, const std::string& command);
 
@@ -37,6 +42,9 @@ int run_bus_command(const std::string& command, std::ostream& err, const std::fu
 
 // "another node on IFACE uses node ID N ...": the error for a NodeStatus from our own ID.
 std::string id_conflict_text(const can::DronecanNode& node);
+// For the short-lived tools (nodes, param, restart, esc-test): a conflict is a warning (printed
+// once): their calls still match their own transfer IDs, but answers may be lost.
+void warn_once_on_id_conflict(const can::DronecanNode& node, std::ostream& err, bool& warned);
 
 // A usage error found after parsing (e.g. a VALUE that does not fit the parameter): exit 2.
 class UsageError : public std::runtime_error {

@@ -88,6 +88,13 @@ int run_dna(const DnaOptions& o, std::ostream& out, std::ostream& err) {
     }
     auto node = open_node(o.bus, "dna");
     install_stop_handler();
+    // Silent for a NodeStatus period: another node with this ID (another allocator?) is heard
+    // before this one answers anything or announces itself, and this one is what stops.
+    node->spin_for(kListenBeforeAnnouncingUs);
+    if (node->id_conflicts() > 0) {
+      err << "hil-can dna: error: " << id_conflict_text(*node) << "\n";
+      return 1;
+    }
     const std::uint64_t start = can::DronecanNode::now_us();
     can::DnaServer server(*node, table, store.get(), o.identify, [&](const can::DnaEvent& ev) {
       const double t = static_cast<double>(ev.timestamp_us - start) / 1e6;

@@ -170,6 +170,7 @@ Json node_list_json(const NodeList& list, std::uint64_t now_us) {
 int run_nodes(const NodesOptions& o, std::ostream& out, std::ostream& err) {
   return run_bus_command("nodes", err, [&] {
     auto node = open_node(o.bus, "nodes");
+    bool id_warned = false;
     install_stop_handler();
     NodeList list;
     node->on_transfer([&](const dc::RxTransfer& t) {
@@ -222,7 +223,7 @@ int run_nodes(const NodesOptions& o, std::ostream& out, std::ostream& err) {
     while (!stop_requested() && can::DronecanNode::now_us() < end) {
       node->spin_once(50'000);
       ask();
-      if (node->id_conflicts() > 0) throw std::runtime_error(id_conflict_text(*node));
+      warn_once_on_id_conflict(*node, err, id_warned);
       const std::uint64_t now = can::DronecanNode::now_us();
       if (o.watch && now >= next_refresh) {
         print(now);

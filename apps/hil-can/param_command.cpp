@@ -190,11 +190,12 @@ int run_param(const ParamOptions& o, std::ostream& out, std::ostream& err) {
       throw UsageError("parameter name '" + *o.name + "' is longer than 92 bytes");
     }
     auto node = open_node(o.bus, "param");
+    bool id_warned = false;
     const auto server = static_cast<std::uint8_t>(o.node);
     const auto get_set = [&](const dc::GetSet::Request& req) {
       auto r = node->call_blocking<dc::GetSet>(server, req);
       if (!r) throw std::runtime_error(no_answer(o, r.error));
-      if (node->id_conflicts() > 0) throw std::runtime_error(id_conflict_text(*node));
+      warn_once_on_id_conflict(*node, err, id_warned);
       return *r.response;
     };
 

@@ -31,6 +31,7 @@ struct Watched {
 int run_restart(const RestartOptions& o, std::ostream& out, std::ostream& err) {
   return run_bus_command("restart", err, [&]() -> int {
     auto node = open_node(o.bus, "restart");
+    bool id_warned = false;
     const auto target = static_cast<std::uint8_t>(o.node);
     Watched w;
     bool restarted = false;
@@ -62,7 +63,7 @@ int run_restart(const RestartOptions& o, std::ostream& out, std::ostream& err) {
     request_sent = true;
     const std::uint64_t sent_us = can::DronecanNode::now_us();
     const auto r = node->call_blocking<dc::RestartNode>(target, dc::RestartNode::Request{});
-    if (node->id_conflicts() > 0) throw std::runtime_error(id_conflict_text(*node));
+    warn_once_on_id_conflict(*node, err, id_warned);
     if (r && !r.response->ok) {
       err << "hil-can restart: node " << o.node << " refused to restart (ok = false)\n";
       return 1;
@@ -130,6 +131,7 @@ int run_esc_test(const EscTestOptions& o, std::ostream& out, std::ostream& err) 
                        ", a real CAN interface, without --arm (remove the propellers first)");
     }
     auto node = open_node(o.bus, "esc-test");
+    bool id_warned = false;
     install_stop_handler();
     if (!info.is_virtual()) {
       for (double left = o.countdown_s; left > 0 && !stop_requested(); left -= 1.0) {
@@ -212,7 +214,7 @@ int run_esc_test(const EscTestOptions& o, std::ostream& out, std::ostream& err) 
           << ", then hil-can param " << o.bus.iface << " NODE ESC_INDEX)";
     }
     err << "\n";
-    if (node->id_conflicts() > 0) throw std::runtime_error(id_conflict_text(*node));
+    warn_once_on_id_conflict(*node, err, id_warned);
     return 0;
   });
 }

@@ -25,13 +25,16 @@ target_link_libraries(dronecan_test_node PRIVATE can)
 adrc_target_defaults(dronecan_test_node)
 
 # hil-can dna / nodes / param / restart / esc-test on a vcan bus, against allocatees driven by the
-# test and dronecan_test_node processes (label vcan).
+# test, independent python-can allocatees (python_allocatee.py) and dronecan_test_node processes
+# (label vcan).
 add_executable(test_hil_can_dronecan_vcan test_hil_can_dronecan_vcan.cpp)
 target_link_libraries(test_hil_can_dronecan_vcan PRIVATE adrc_can_test_support adrc_test_process
                       nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_hil_can_dronecan_vcan PRIVATE
   HIL_CAN_EXE="$<TARGET_FILE:hil-can>"
-  DRONECAN_TEST_NODE="$<TARGET_FILE:dronecan_test_node>")
+  DRONECAN_TEST_NODE="$<TARGET_FILE:dronecan_test_node>"
+  ADRC_PYTHON3="/usr/bin/python3"
+  PYTHON_ALLOCATEE="${CMAKE_CURRENT_SOURCE_DIR}/python_allocatee.py")
 add_dependencies(test_hil_can_dronecan_vcan hil-can dronecan_test_node)
 adrc_target_defaults(test_hil_can_dronecan_vcan)
 adrc_gtest(test_hil_can_dronecan_vcan LABELS vcan process PROPERTIES TIMEOUT 120)

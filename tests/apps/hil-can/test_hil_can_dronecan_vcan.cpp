@@ -513,3 +513,40 @@ TEST_F(HilCanDronecanVcan, EscTestSpinsTheIndexedEscThenStopsAndDisarms) {
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find("not a CAN interface"), std::string::npos) << r.out;
 }
+
+TEST_F(HilCanDronecanVcan, IndependentPythonAllocateesAreServedOnTheWire) {
+  // Given the server, and three allocatees written from the specification with python-can
+  // (their own CRC, reassembly and timing; random discriminators)
+  auto dna = start_dna(dir_ + "/dna.table");
+  std::vector<std::unique_ptr<ChildProcess>> py;
+  for (std::uint8_t i = 1; i <= 3; ++i) {
+    py.push_back(std::make_unique<ChildProcess>(std::vector<std::string>{
+        ADRC_PYTHON3, PYTHON_ALLOCATEE, iface_, uid_hex(uid_of(static_cast<std::uint8_t>(40 + i))),
+        i == 1 ? "77" : "0", "30"}));
+  }
+  // Then each is allocated, 77 to the one that asked for it, the others from 125 down
+  std::set<int> ids;
+  for (auto& p : py) {
+    const auto line = wait_for_line(*p, "allocated ", 35s);
+    ASSERT_TRUE(line) << "a python allocatee was not allocated";
+    ids.insert(std::stoi(line->substr(10)));
+    EXPECT_EQ(p->wait(5s), 0);
+  }
+  EXPECT_EQ(ids, (std::set<int>{77, 124, 125}));
+}
+
+TEST_F(HilCanDronecanVcan, ASecondNodeWithTheSameIdIsAClearError) {
+  // Given one allocation server as node 126
+  auto first = start_dna("");
+  // When a second one starts with the same node ID
+  const auto r = adrc::test::run_process(hil_can("dna " + iface_ + " --duration 5"));
+  // Then it stops with an error naming the conflict (it listens before it announces itself, and
+  // hears the first one's NodeStatus), and the first one goes on
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("another node on " + iface_ + " uses node ID 126"), std::string::npos)
+      << r.out;
+  EXPECT_FALSE(first->wait(0ms)) << "the server already running stopped";
+  // And with another node ID it runs
+  const auto ok = adrc::test::run_process(hil_can("dna " + iface_ + " --node-id 100 --duration 1.5"));
+  EXPECT_EQ(ok.status, 0) << ok.out;
+}
