@@ -1,6 +1,7 @@
 #include "can/allocation_file.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -54,6 +55,31 @@ std::optional<dc::AllocationEntry::Origin> parse_origin(std::string_view s) {
 }  // namespace
 
 FileAllocationStore::FileAllocationStore(std::string path) : path_(std::move(path)) {}
+
+FileAllocationStore::~FileAllocationStore() {
+  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the lock
+}
+
+void FileAllocationStore::lock() {
+  if (lock_fd_ >= 0) return;
+  const std::string lock_path = path_ + ".lock";
+  const int fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw AllocationFileError("cannot create the lock file " + lock_path + ": " +
+                              std::strerror(errno));
+  }
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    ::close(fd);
+    if (err == EWOULDBLOCK) {
+      throw AllocationFileError("the allocation table " + path_ +
+                                " is in use by another allocation server (" + lock_path +
+                                " is locked); two allocators must not share a table");
+    }
+    throw AllocationFileError("cannot lock " + lock_path + ": " + std::strerror(err));
+  }
+  lock_fd_ = fd;
+}
 
 std::string FileAllocationStore::format(const dc::AllocationTable& table) {
   std::string text =

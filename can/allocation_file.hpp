@@ -36,6 +36,14 @@ class AllocationFileError : public std::runtime_error {
 class FileAllocationStore final : public dronecan::AllocationStore {
  public:
   explicit FileAllocationStore(std::string path);
+  ~FileAllocationStore() override;
+  FileAllocationStore(const FileAllocationStore&) = delete;
+  FileAllocationStore& operator=(const FileAllocationStore&) = delete;
+
+  // Takes an exclusive lock (flock on FILE.lock) for as long as the store lives, so that two
+  // allocation servers never write one table. Throws AllocationFileError when another process
+  // holds it, or the lock file cannot be created.
+  void lock();
 
   // The table in the file; empty when the file does not exist. Throws AllocationFileError.
   dronecan::AllocationTable load() const;
@@ -51,6 +59,7 @@ class FileAllocationStore final : public dronecan::AllocationStore {
  private:
   std::string path_;
   std::string error_;
+  int lock_fd_ = -1;
 };
 
 }  // namespace adrc::can

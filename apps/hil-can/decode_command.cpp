@@ -20,8 +20,10 @@ namespace bench = can::bench;
 
 constexpr std::uint64_t kMaxMalformedWarnings = 10;
 
+// The bench's messages and the node types (allocation, log messages, the services), every
+// destination (a log shows the whole bus).
 dc::ReassemblerConfig reassembler_config(const DecodeOptions& o) {
-  return dc::ReassemblerConfig{dc::accept_bench_messages, o.timeout_ms * 1000, 0};
+  return dc::ReassemblerConfig{dc::accept_node_types, o.timeout_ms * 1000, 0};
 }
 
 std::string timestamp_text(std::uint64_t us) {
@@ -74,16 +76,22 @@ void LogDecoder::feed(std::string_view line, std::ostream& out, std::ostream& er
     const dc::RxStatus rs = rx_.accept(lf.frame, last_timestamp_us_, tr);
     if (rs == dc::RxStatus::unaccepted_type) ++stats_.unknown_types;
     if (rs != dc::RxStatus::complete) return;
+    obj["type"] = std::string(dc::node_type_name(tr.data_type_id, tr.kind));
+    obj["source_node"] = tr.source_node;
+    if (tr.kind != dc::TransferKind::message) {
+      obj["kind"] = tr.kind == dc::TransferKind::service_request ? "request" : "response";
+      obj["destination_node"] = tr.destination_node;
+    }
+    if (tr.anonymous) obj["anonymous"] = true;
+    obj["priority"] = tr.priority;
+    obj["transfer_id"] = tr.transfer_id;
     dc::Message msg;
-    if (dc::decode_transfer(tr, msg) != dc::DecodeStatus::ok) {
+    if (dc::decode_transfer(tr, msg) == dc::DecodeStatus::ok) {
+      add_fields(obj, msg);
+    } else if (!add_node_type_fields(obj, tr)) {
       ++stats_.undecodable;
       return;
     }
-    obj["type"] = std::string(dc::message_name(tr.data_type_id));
-    obj["source_node"] = tr.source_node;
-    obj["priority"] = tr.priority;
-    obj["transfer_id"] = tr.transfer_id;
-    add_fields(obj, msg);
     ++stats_.transfers;
   } else {
     bench::Message msg;

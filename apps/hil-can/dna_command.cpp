@@ -84,6 +84,7 @@ int run_dna(const DnaOptions& o, std::ostream& out, std::ostream& err) {
     dc::AllocationTable table;
     if (!o.table.empty()) {
       store = std::make_unique<can::FileAllocationStore>(o.table);
+      store->lock();          // another server on this table stops this one here
       table = store->load();  // a corrupt table stops here, with the line that is wrong
     }
     auto node = open_node(o.bus, "dna");

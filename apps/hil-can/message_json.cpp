@@ -1,5 +1,6 @@
 #include "apps/hil-can/message_json.hpp"
 
+#include <cmath>
 #include <type_traits>
 #include <variant>
 
@@ -87,6 +88,151 @@ void add_fields(Json& obj, const bench::Message& msg, const can::Frame& frame) {
         }
       },
       msg);
+}
+
+Json value_json(const dc::param::Value& v) {
+  using Tag = dc::param::Value::Tag;
+  switch (v.tag) {
+    case Tag::integer:
+      return v.integer_value;
+    case Tag::real:
+      return std::isfinite(v.real_value) ? Json(v.real_value) : Json(nullptr);
+    case Tag::boolean:
+      return v.boolean_value != 0;
+    case Tag::string:
+      return std::string(v.string_value.str());
+    case Tag::empty:
+      break;
+  }
+  return nullptr;
+}
+
+Json numeric_json(const dc::param::NumericValue& n) {
+  switch (n.tag) {
+    case dc::param::NumericValue::Tag::integer:
+      return n.integer_value;
+    case dc::param::NumericValue::Tag::real:
+      return std::isfinite(n.real_value) ? Json(n.real_value) : Json(nullptr);
+    case dc::param::NumericValue::Tag::empty:
+      break;
+  }
+  return nullptr;
+}
+
+namespace {
+
+std::string hex(std::span<const std::uint8_t> bytes) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string s;
+  for (std::uint8_t b : bytes) {
+    s += kHex[b >> 4];
+    s += kHex[b & 0xF];
+  }
+  return s;
+}
+
+template <class T>
+bool decoded(const dc::RxTransfer& t, T& out) {
+  return dc::decode(t.payload, out) == dc::DecodeStatus::ok;
+}
+
+bool add_service_fields(Json& obj, const dc::RxTransfer& t) {
+  const bool req = t.kind == dc::TransferKind::service_request;
+  switch (t.data_type_id) {
+    case dc::GetNodeInfo::kDataTypeId: {
+      if (req) {
+        dc::GetNodeInfo::Request r;
+        return decoded(t, r);
+      }
+      dc::GetNodeInfo::Response r;
+      if (!decoded(t, r)) return false;
+      obj["uptime_sec"] = r.status.uptime_sec;
+      obj["health"] = r.status.health;
+      obj["mode"] = r.status.mode;
+      obj["vendor_specific_status_code"] = r.status.vendor_specific_status_code;
+      obj["software_version"] = Json{{"major", r.software_version.major},
+                                     {"minor", r.software_version.minor},
+                                     {"optional_field_flags", r.software_version.optional_field_flags},
+                                     {"vcs_commit", r.software_version.vcs_commit},
+                                     {"image_crc", r.software_version.image_crc}};
+      obj["hardware_version"] = Json{{"major", r.hardware_version.major},
+                                     {"minor", r.hardware_version.minor},
+                                     {"unique_id", hex(r.hardware_version.unique_id)}};
+      obj["name"] = std::string(r.name.str());
+      return true;
+    }
+    case dc::RestartNode::kDataTypeId: {
+      if (req) {
+        dc::RestartNode::Request r;
+        if (!decoded(t, r)) return false;
+        obj["magic_number"] = r.magic_number;
+        return true;
+      }
+      dc::RestartNode::Response r;
+      if (!decoded(t, r)) return false;
+      obj["ok"] = r.ok;
+      return true;
+    }
+    case dc::GetSet::kDataTypeId: {
+      if (req) {
+        dc::GetSet::Request r;
+        if (!decoded(t, r)) return false;
+        obj["index"] = r.index;
+        obj["value"] = value_json(r.value);
+        obj["value_type"] = dc::param::to_string(r.value.tag);
+        obj["name"] = std::string(r.name.str());
+        return true;
+      }
+      dc::GetSet::Response r;
+      if (!decoded(t, r)) return false;
+      obj["value"] = value_json(r.value);
+      obj["value_type"] = dc::param::to_string(r.value.tag);
+      obj["default_value"] = value_json(r.default_value);
+      obj["max_value"] = numeric_json(r.max_value);
+      obj["min_value"] = numeric_json(r.min_value);
+      obj["name"] = std::string(r.name.str());
+      return true;
+    }
+    case dc::ExecuteOpcode::kDataTypeId: {
+      if (req) {
+        dc::ExecuteOpcode::Request r;
+        if (!decoded(t, r)) return false;
+        obj["opcode"] = r.opcode;
+        obj["argument"] = r.argument;
+        return true;
+      }
+      dc::ExecuteOpcode::Response r;
+      if (!decoded(t, r)) return false;
+      obj["argument"] = r.argument;
+      obj["ok"] = r.ok;
+      return true;
+    }
+    default:
+      return false;
+  }
+}
+
+}  // namespace
+
+bool add_node_type_fields(Json& obj, const dc::RxTransfer& t) {
+  if (t.kind != dc::TransferKind::message) return add_service_fields(obj, t);
+  if (t.data_type_id == dc::Allocation::kDataTypeId) {
+    dc::Allocation a;
+    if (!decoded(t, a)) return false;
+    obj["node_id"] = a.node_id;
+    obj["first_part_of_unique_id"] = a.first_part_of_unique_id;
+    obj["unique_id"] = hex(a.unique_id.view());
+    return true;
+  }
+  if (t.data_type_id == dc::LogMessage::kDataTypeId && !t.anonymous) {
+    dc::LogMessage m;
+    if (!decoded(t, m)) return false;
+    obj["level"] = dc::log_level_name(m.level);
+    obj["source"] = std::string(m.source.str());
+    obj["text"] = std::string(m.text.str());
+    return true;
+  }
+  return false;
 }
 
 std::string to_text(const Json& obj) {

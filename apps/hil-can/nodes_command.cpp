@@ -62,6 +62,10 @@ std::optional<std::uint8_t> NodeList::next_to_ask() {
   return std::nullopt;
 }
 
+void NodeList::ask_later(std::uint8_t node_id) {
+  if (auto it = nodes_.find(node_id); it != nodes_.end()) it->second.info_requested = false;
+}
+
 bool NodeList::settled() const {
   return std::all_of(nodes_.begin(), nodes_.end(), [](const auto& kv) {
     const Node& n = kv.second;
@@ -198,7 +202,7 @@ int run_nodes(const NodesOptions& o, std::ostream& out, std::ostream& err) {
                                    }
                                  });
         if (h < 0) {
-          list.on_info_failed(target);  // no free call slot: asked again after a restart
+          list.ask_later(target);  // every call slot busy: the next loop asks
           break;
         }
       }

@@ -44,6 +44,8 @@ class NodeList {
   void on_info_failed(std::uint8_t node_id);
   // A node heard but not asked GetNodeInfo yet (marked as asked).
   std::optional<std::uint8_t> next_to_ask();
+  // It could not be asked now (every call slot busy): next_to_ask() hands it out again.
+  void ask_later(std::uint8_t node_id);
   // Every node asked has answered or given up.
   bool settled() const;
   void on_anonymous_request() { ++anonymous_requests_; }

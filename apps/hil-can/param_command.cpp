@@ -145,32 +145,6 @@ std::string param_line(const dc::GetSet::Response& r) {
 }
 
 Json param_json(const dc::GetSet::Response& r, std::optional<unsigned> index) {
-  const auto value_json = [](const dc::param::Value& v) -> Json {
-    switch (v.tag) {
-      case Tag::integer:
-        return v.integer_value;
-      case Tag::real:
-        return std::isfinite(v.real_value) ? Json(v.real_value) : Json(nullptr);
-      case Tag::boolean:
-        return v.boolean_value != 0;
-      case Tag::string:
-        return std::string(v.string_value.str());
-      case Tag::empty:
-        break;
-    }
-    return nullptr;
-  };
-  const auto numeric_json = [](const dc::param::NumericValue& n) -> Json {
-    switch (n.tag) {
-      case dc::param::NumericValue::Tag::integer:
-        return n.integer_value;
-      case dc::param::NumericValue::Tag::real:
-        return std::isfinite(n.real_value) ? Json(n.real_value) : Json(nullptr);
-      case dc::param::NumericValue::Tag::empty:
-        break;
-    }
-    return nullptr;
-  };
   Json j;
   if (index) j["index"] = *index;
   j["name"] = std::string(r.name.str());

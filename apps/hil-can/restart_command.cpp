@@ -30,7 +30,12 @@ struct Watched {
 
 int run_restart(const RestartOptions& o, std::ostream& out, std::ostream& err) {
   return run_bus_command("restart", err, [&]() -> int {
-    auto node = open_node(o.bus, "restart");
+    // One attempt only: a node that restarts at once (AM32 does, before it answers) and comes
+    // back quickly would restart again on a retry. A longer wait instead.
+    BusOptions bus = o.bus;
+    bus.attempts = 1;
+    bus.timeout_ms = std::max(bus.timeout_ms, 1000u);
+    auto node = open_node(bus, "restart");
     bool id_warned = false;
     const auto target = static_cast<std::uint8_t>(o.node);
     Watched w;

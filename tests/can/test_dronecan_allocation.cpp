@@ -645,6 +645,24 @@ TEST_F(TableFile, CorruptFilesAreClearErrorsNamingTheLine) {
   EXPECT_EQ(load_error(), "");
 }
 
+TEST_F(TableFile, OneTableServesOneServerAtATime) {
+  adrc::can::FileAllocationStore first(path_);
+  first.lock();
+  adrc::can::FileAllocationStore second(path_);
+  try {
+    second.lock();
+    ADD_FAILURE() << "a second store locked the same table";
+  } catch (const adrc::can::AllocationFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("in use by another allocation server"), std::string::npos)
+        << e.what();
+  }
+  first.lock();  // again: a no-op
+  {
+    adrc::can::FileAllocationStore third(path_ + ".other");
+    third.lock();  // another table: fine
+  }
+}
+
 TEST_F(TableFile, ASaveThatCannotWriteFailsWithTheReasonAndKeepsTheOldFile) {
   adrc::can::FileAllocationStore store(path_);
   dc::AllocationTable t;

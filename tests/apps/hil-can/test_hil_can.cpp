@@ -17,6 +17,8 @@
 #include "can/bench_frames.hpp"
 #include "can/candump_parse.hpp"
 #include "can/dronecan/messages.hpp"
+#include "can/dronecan/param.hpp"
+#include "can/dronecan/protocol_types.hpp"
 #include "golden_frames.hpp"
 
 namespace dc = adrc::can::dronecan;
@@ -57,6 +59,31 @@ ProcessResult run(const std::string& cmd) {
 
 std::string hil_can() {
   return HIL_CAN_EXE;
+}
+
+// GetSet request 127 -> 42, priority 24, transfer ID 0: ESC_INDEX = 2 (19 bytes, three frames),
+// as candump log lines after the first one's "ID#".
+std::string getset_frames() {
+  dc::GetSet::Request q;
+  q.value = dc::param::Value::integer(2);
+  q.name.assign("ESC_INDEX");
+  dc::Payload p;
+  const std::size_t n = *dc::encode(q, p);
+  dc::TxFrames tx;
+  dc::encode_transfer({dc::GetSet::kDataTypeId, dc::GetSet::kSignature, 24,
+                       dc::TransferKind::service_request, 127, 42, 0},
+                      {p.data(), n}, tx);
+  std::string out;
+  for (std::size_t i = 0; i < tx.count; ++i) {
+    if (i > 0) out += "(2.000000) vcan0 180BAAFF#";
+    for (std::size_t k = 0; k < tx.frames[i].len; ++k) {
+      char b[3];
+      std::snprintf(b, sizeof b, "%02X", tx.frames[i].data[k]);
+      out += b;
+    }
+    out += "\n";
+  }
+  return out;
 }
 
 std::vector<Json> json_lines(const std::string& text) {
@@ -313,6 +340,47 @@ TEST_F(HilCanDecode, TextOutputNamesEachTransferAndItsFields) {
   EXPECT_NE(r.out.find("(1700000000.001000) vcan0 uavcan.protocol.NodeStatus"), std::string::npos);
   EXPECT_NE(r.out.find("bench.TorqueCommand torque_x=0.001"), std::string::npos) << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), static_cast<long>(expected_.size()));
+}
+
+TEST(HilCanDecodeNodeTypes, TheSpecificationsAllocationExchangeAndServicesDecode) {
+  // The allocation exchange printed in the DroneCAN specification (section 6), then a GetSet
+  // request from 127 to 42 (ESC_INDEX = 2, three frames) and RestartNode's response.
+  const std::string log = temp_path("alloc.log");
+  std::ofstream(log) << "(1.117000) vcan0 1EEE8100#0144C08B635E05C0\n"
+                        "(1.117000) vcan0 1E000101#0044C08B635E05C0\n"
+                        "(1.406000) vcan0 1EEBE500#00F4BC1096DF11C1\n"
+                        "(1.406000) vcan0 1E000101#05B00044C08B6381\n"
+                        "(1.406000) vcan0 1E000101#5E05F4BC1096DF21\n"
+                        "(1.406000) vcan0 1E000101#1141\n"
+                        "(1.485000) vcan0 1E41E100#00A8BA5447C2\n"
+                        "(1.485000) vcan0 1E000101#29BAFA44C08B6382\n"
+                        "(1.485000) vcan0 1E000101#5E05F4BC1096DF22\n"
+                        "(1.485000) vcan0 1E000101#11A8BA544742\n"
+                        "(2.000000) vcan0 180BAAFF#" + getset_frames() +
+                        "(2.100000) vcan0 18057FAA#80C5\n";
+  const ProcessResult r = run(hil_can() + " decode --json --strict " + log);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::vector<Json> got = json_lines(r.out);
+  ASSERT_EQ(got.size(), 8u) << r.out;
+  EXPECT_EQ(got[0]["type"], "uavcan.protocol.dynamic_node_id.Allocation");
+  EXPECT_EQ(got[0]["anonymous"], true);
+  EXPECT_EQ(got[0]["first_part_of_unique_id"], true);
+  EXPECT_EQ(got[0]["unique_id"], "44c08b635e05");
+  EXPECT_EQ(got[1]["source_node"], 1);
+  EXPECT_FALSE(got[1].contains("anonymous"));
+  EXPECT_EQ(got[3]["unique_id"], "44c08b635e05f4bc1096df11");
+  EXPECT_EQ(got[5]["node_id"], 125);
+  EXPECT_EQ(got[5]["unique_id"], "44c08b635e05f4bc1096df11a8ba5447");
+  EXPECT_EQ(got[6]["type"], "uavcan.protocol.param.GetSet");
+  EXPECT_EQ(got[6]["kind"], "request");
+  EXPECT_EQ(got[6]["destination_node"], 42);
+  EXPECT_EQ(got[6]["name"], "ESC_INDEX");
+  EXPECT_EQ(got[6]["value"], 2);
+  EXPECT_EQ(got[6]["value_type"], "integer");
+  EXPECT_EQ(got[7]["type"], "uavcan.protocol.RestartNode");
+  EXPECT_EQ(got[7]["kind"], "response");
+  EXPECT_EQ(got[7]["ok"], true);
+  std::remove(log.c_str());
 }
 
 TEST(HilCanUsage, HelpAndBadUsage) {

@@ -40,6 +40,8 @@ TEST(HilCanNodeList, ATableLineOfNodeStatusAndGetNodeInfoPerNodeOfflineAfter3s) 
   EXPECT_EQ(list.next_to_ask(), 7);
   EXPECT_EQ(list.next_to_ask(), 42);
   EXPECT_EQ(list.next_to_ask(), std::nullopt);
+  list.ask_later(42);  // no call slot was free
+  EXPECT_EQ(list.next_to_ask(), 42);
   EXPECT_FALSE(list.settled());
   list.on_info(42, info("org.example.esc", 0xAB));
   list.on_info_failed(7);
