@@ -1,6 +1,7 @@
 #include "apps/hil-can/bus_command.hpp"
 
 #include <csignal>
+#include <cstdio>
 #include <iostream>
 
 #include "can/interface.hpp"
@@ -81,6 +82,12 @@ std::string id_conflict_text(const can::DronecanNode& node) {
   return "another node on " + node.iface() + " uses node ID " + std::to_string(node.node_id()) +
          " (its NodeStatus was received): two nodes with one ID corrupt each other's transfers; "
          "run with another --node-id";
+}
+
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
 }
 
 const char* mode_name(std::uint8_t mode) noexcept {

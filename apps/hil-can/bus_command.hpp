@@ -52,6 +52,9 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A number for messages: "0.5", "3", "1e+06" (%g). Pure.
+std::string number_text(double v);
+
 // "OPERATIONAL", "INITIALIZATION", ... / "OK", "WARNING", ... Pure.
 const char* mode_name(std::uint8_t mode) noexcept;
 const char* health_name(std::uint8_t health) noexcept;

@@ -107,7 +107,7 @@ int run_dna(const DnaOptions& o, std::ostream& out, std::ostream& err) {
         << (o.table.empty() ? std::string("no --table: the allocations are forgotten at exit")
                             : "table " + o.table + " (" + std::to_string(table.size()) +
                                   " entries)")
-        << "; " << (o.duration_s ? "running " + std::to_string(*o.duration_s) + " s" : "Ctrl-C stops")
+        << "; " << (o.duration_s ? "running " + number_text(*o.duration_s) + " s" : "Ctrl-C stops")
         << std::endl;
     const std::uint64_t end =
         o.duration_s ? start + static_cast<std::uint64_t>(*o.duration_s * 1e6) : UINT64_MAX;

@@ -122,8 +122,8 @@ int raw_command_value(double throttle) noexcept {
 int run_esc_test(const EscTestOptions& o, std::ostream& out, std::ostream& err) {
   return run_bus_command("esc-test", err, [&]() -> int {
     if (std::abs(o.throttle) > o.max_throttle) {
-      throw UsageError("throttle " + std::to_string(o.throttle) + " is above --max-throttle " +
-                       std::to_string(o.max_throttle) + " (raise the cap explicitly if you mean it)");
+      throw UsageError("throttle " + number_text(o.throttle) + " is above --max-throttle " +
+                       number_text(o.max_throttle) + " (raise the cap explicitly if you mean it)");
     }
     const can::InterfaceInfo info = can::query_interface(o.bus.iface);
     if (!info.is_can()) throw UsageError(o.bus.iface + " is not a CAN interface");
