@@ -23,6 +23,7 @@
 #include "dds/reference_validation.hpp"
 #include "dds/stop_signal.hpp"
 #include "dds/topics.hpp"
+#include "rt/clock.hpp"
 
 namespace {
 
@@ -68,7 +69,7 @@ int publish(const Options& o, adrc_msg_AttitudeReference reference) {
       return 2;
     }
   }
-  const dds::BusConfig config = o.bus.resolve();
+  const dds::BusConfig config = o.bus.resolve({.publish = {"AttitudeReference"}, .subscribe = {}});
   dds::Bus bus(config);
   auto writer = bus.writer<dds::AttitudeReference>();
   if (o.rate_hz <= 0.0) {
@@ -78,7 +79,7 @@ int publish(const Options& o, adrc_msg_AttitudeReference reference) {
                 << ": is hil-controller running?\n";
       return 1;
     }
-    reference.stamp_ns = dds::monotonic_ns();
+    reference.stamp_ns = rt::monotonic_now_ns();
     const dds::Status w = writer.write(reference);
     if (!w.ok()) {
       std::cerr << "hil-reference: dds_write failed: " << w.text() << "\n";
@@ -105,7 +106,7 @@ int publish(const Options& o, adrc_msg_AttitudeReference reference) {
       !dds::stop_requested() && (o.count == 0 || n < o.count) &&
       (o.duration_s <= 0.0 || std::chrono::steady_clock::now() - start < seconds(o.duration_s))) {
     reference.seq = static_cast<std::uint32_t>(n);
-    reference.stamp_ns = dds::monotonic_ns();
+    reference.stamp_ns = rt::monotonic_now_ns();
     if (const dds::Status w = writer.write(reference); !w.ok()) {
       std::cerr << "hil-reference: dds_write failed: " << w.text() << "\n";
       return 1;
@@ -133,7 +134,7 @@ int main(int argc, char** argv) {
   app.option_defaults()->always_capture_default();
   app.require_subcommand(1);
   app.fallthrough();
-  dds::add_bus_options(app, o.bus);
+  dds::add_bus_options(app, o.bus, "operator");
   app.add_option("--vehicle", o.vehicle_id, "vehicle id")->check(CLI::Range(0, 65535));
   bool once_flag = false;
   auto* once = app.add_flag("--once", once_flag,

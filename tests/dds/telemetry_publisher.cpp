@@ -13,6 +13,7 @@
 #include "dds/clock.hpp"
 #include "dds/stop_signal.hpp"
 #include "dds/topics.hpp"
+#include "rt/clock.hpp"
 #include "test_samples.hpp"
 
 namespace {
@@ -41,7 +42,10 @@ std::int64_t add_ns(timespec& ts, std::int64_t ns) {
 }
 
 int run(const Options& o) {
-  const dds::BusConfig config = o.bus.resolve();
+  dds::TopicUse use{.publish = {"Telemetry"}, .subscribe = {}};
+  if (o.truth) use.publish.push_back("PlantTruth");
+  if (o.status_hz > 0.0) use.publish.push_back("BenchStatus");
+  const dds::BusConfig config = o.bus.resolve(use);
   dds::Bus bus(config);
   auto tel_writer = bus.writer<dds::Telemetry>();
   std::optional<dds::Writer<dds::PlantTruth>> truth_writer;
@@ -76,12 +80,12 @@ int run(const Options& o) {
   std::uint64_t write_errors = 0;
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);
-  const std::int64_t start_ns = dds::monotonic_ns();
+  const std::int64_t start_ns = rt::monotonic_now_ns();
   std::uint64_t k = 0;
   for (; !dds::stop_requested() && (count_limit == 0 || k < count_limit); ++k) {
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
     add_ns(next, period_ns);
-    const std::int64_t stamp = dds::monotonic_ns();
+    const std::int64_t stamp = rt::monotonic_now_ns();
     if (!tel_writer.write(test::make_test_telemetry(vehicle, k, stamp, o.rate_hz)).ok()) {
       ++write_errors;
     }
@@ -112,7 +116,7 @@ int run(const Options& o) {
 int main(int argc, char** argv) {
   Options o;
   CLI::App app{"Publishes test Telemetry with a sample counter (adrc-hil DDS tests)"};
-  dds::add_bus_options(app, o.bus);
+  dds::add_bus_options(app, o.bus, "controller");
   app.add_option("--rate", o.rate_hz, "samples per second")->check(CLI::Range(0.1, 1e6));
   app.add_option("--count", o.count, "samples to publish (0: until --duration or SIGINT)");
   app.add_option("--duration", o.duration_s, "seconds to publish (if --count is 0)")
