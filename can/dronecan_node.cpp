@@ -33,11 +33,17 @@ dc::ServiceClientConfig client_config(const DronecanNodeOptions& o, std::uint8_t
                                  o.service_priority};
 }
 
+Options socket_options(const DronecanNodeOptions& o) {
+  Options s;
+  s.filters = o.filters;
+  return s;
+}
+
 }  // namespace
 
 DronecanNode::DronecanNode(const DronecanNodeOptions& options)
     : options_((check(options), options)),
-      socket_(Socket::open(options.iface)),
+      socket_(Socket::open(options.iface, socket_options(options))),
       started_us_(now_us()),
       next_node_status_us_(started_us_ + options.first_node_status_delay_us),
       rx_(dc::ReassemblerConfig{dc::accept_node_types, 2'000'000, options.node_id}) {

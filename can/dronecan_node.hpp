@@ -24,6 +24,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "can/dronecan/messages.hpp"
 #include "can/dronecan/protocol_types.hpp"
@@ -38,6 +39,9 @@ inline constexpr std::uint8_t kToolNodeStatusPriority = 24;
 
 struct DronecanNodeOptions {
   std::string iface;
+  // Kernel filters of the node's socket (OR-ed; empty: every frame). A node next to a busy
+  // control loop takes only the frames it handles.
+  std::vector<Filter> filters;
   std::uint8_t node_id = kDefaultToolNodeId;  // 0: anonymous until set_node_id()
   // What GetNodeInfo answers.
   std::string name = "org.adrc-hil.tool";  // at most 80 bytes

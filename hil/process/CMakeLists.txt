@@ -1,8 +1,10 @@
 # hil_process: a HIL process as a whole: the launcher (hil-run) and its child processes, signals,
 # the RT thread's configuration and end, the scenario's translation into node configurations, and
-# the options the mains share.
+# the options the mains share; the controller's non-RT DroneCAN services (allocation server,
+# preflight).
 find_package(CLI11 REQUIRED)
 add_library(hil_process STATIC
+  bus_services.cpp
   child_process.cpp
   launcher.cpp
   options.cpp

@@ -24,6 +24,7 @@ enum class ExitStatus : int {
   failure = 1,       // a run-time failure: bus, files, DDS
   usage = 2,         // bad options or scenario: nothing was started
   run_failed = 3,    // the run itself failed (hil-plant: no controller, a sample left unanswered)
+  preflight_failed = 4,  // hil-controller: an ESC of --require-escs did not report; not started
   interrupted = 130  // hil-run: stopped by SIGINT / SIGTERM before the end
 };
 

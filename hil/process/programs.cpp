@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "hil/log/record_log.hpp"
@@ -111,6 +112,7 @@ void add_controller_options(CLI::App& app, ControllerProgramOptions& o) {
   app.add_option("--rearm-ramp", n.rearm_ramp_samples,
                  "samples over which the command ramps from zero after a re-arm")
       ->capture_default_str();
+  add_bus_service_options(app, o.services);
 }
 
 void add_plant_options(CLI::App& app, PlantProgramOptions& o) {
@@ -169,6 +171,27 @@ ExitStatus run_controller(const ControllerProgramOptions& o, const sim::Scenario
       start_dds_node<ControllerRecord>(p.dds, loop_cfg.period_ns, p.mode, &reference,
                                        to_command(cfg.controller.reference), hooks.dds_writer);
   CanBus bus = CanBus::open(p.iface, BusRole::controller, p.fd);
+  // The non-RT DroneCAN services (allocation server, preflight) on their own socket and thread.
+  std::unique_ptr<BusServices> services;
+  std::optional<PreflightResult> preflight;
+  if (o.services.dna || o.services.require_escs > 0) {
+    services = std::make_unique<BusServices>(o.services, p.iface,
+                                             static_cast<std::uint8_t>(p.node_id), p.log_dir);
+    if (o.services.require_escs > 0) {
+      preflight = services->preflight(o.services.require_escs, o.services.preflight_timeout_s,
+                                      [&] { return signals.requested(); });
+      if (!preflight->ok) {
+        if (signals.requested()) {
+          std::fprintf(stderr, "hil-controller: stopped during the preflight; nothing was run\n");
+          return ExitStatus::ok;
+        }
+        std::fprintf(stderr, "hil-controller: error: %s\n", preflight->line(p.iface).c_str());
+        return ExitStatus::preflight_failed;
+      }
+      std::fprintf(stderr, "hil-controller: %s\n", preflight->line(p.iface).c_str());
+    }
+    services->start();
+  }
   CsvSink<ControllerRecord> csv(p.log_dir + "/controller.csv");
   rt::SpscQueue<ControllerRecord> queue(kCsvQueueRecords);
   RecordDrain<ControllerRecord> drain(queue, {&csv});
@@ -188,9 +211,15 @@ ExitStatus run_controller(const ControllerProgramOptions& o, const sim::Scenario
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   drain.stop();
   if (dds) dds->stop();
-  finish(p, "controller",
-         controller_summary(info, thread.report(), node, loop.result(), bus, queue.dropped()),
-         controller_line(info, node, loop.result()), dds.get());
+  Json summary =
+      controller_summary(info, thread.report(), node, loop.result(), bus, queue.dropped());
+  if (services) {
+    services->stop();
+    summary["bus_services"] = services->summary();
+  }
+  if (preflight) summary["preflight"] = preflight->json();
+  finish(p, "controller", std::move(summary), controller_line(info, node, loop.result()),
+         dds.get());
   return ExitStatus::ok;
 }
 
@@ -239,9 +268,12 @@ int controller_main(int argc, char** argv, const ProgramHooks& hooks) {
       "or DroneCAN RawCommand (esc); ArmingStatus at 10 Hz and NodeStatus at 1 Hz. Silence or "
       "invalid samples trip the failsafe (zero commands, ArmingStatus 0, health ERROR); it "
       "re-arms after --rearm-samples valid samples, ramping the command from zero. SIGINT / "
-      "SIGTERM: zero command and disarm on the bus, then exit 0. Writes DIR/controller.csv and "
-      "DIR/controller-summary.json (docs/hil.md). Exit status: 0 stopped normally, 1 a run-time "
-      "failure (bus, files, DDS), 2 bad options or scenario.",
+      "SIGTERM: zero command and disarm on the bus, then exit 0. A non-real-time thread runs "
+      "the DroneCAN node-ID allocation server for ESCs that start anonymous (--no-dna: off) and, "
+      "with --require-escs N, a preflight before anything is sent (docs/real-escs.md). Writes "
+      "DIR/controller.csv and DIR/controller-summary.json (docs/hil.md). Exit status: 0 stopped "
+      "normally, 1 a run-time failure (bus, files, DDS), 2 bad options or scenario, 4 the "
+      "preflight found an ESC missing (nothing was run).",
       "hil-controller"};
   ControllerProgramOptions o;
   add_controller_options(app, o);

@@ -9,6 +9,7 @@
 #include <functional>
 #include <optional>
 
+#include "hil/process/bus_services.hpp"
 #include "hil/process/options.hpp"
 #include "hil/process/scenario_nodes.hpp"
 
@@ -25,6 +26,7 @@ struct ControllerProgramOptions {
   ProcessOptions process;
   double duration_s = 0.0;  // --duration: stop after this long on the wall clock, 0 = on a signal
   ControllerOptions node;   // node_id, fd and mode are taken from `process`
+  BusServiceOptions services;  // --no-dna, --dna-table, --require-escs, --preflight-timeout
 };
 
 struct PlantProgramOptions {

@@ -7,3 +7,19 @@ target_compile_definitions(test_hil_controller PRIVATE
 add_dependencies(test_hil_controller hil-controller hil-plant)
 adrc_target_defaults(test_hil_controller)
 adrc_gtest(test_hil_controller LABELS vcan process PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
+
+# hil-controller with ESC-like DroneCAN nodes that start anonymous (labels vcan, process): its
+# allocation server (an independent python-can allocatee, the table kept across runs, --no-dna)
+# and the preflight (--require-escs) against dronecan_test_node processes.
+find_package(nlohmann_json 3.10 REQUIRED)
+add_executable(test_hil_controller_escs test_hil_controller_escs.cpp)
+target_link_libraries(test_hil_controller_escs PRIVATE adrc_hil_process_support
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_hil_controller_escs PRIVATE
+  HIL_CONTROLLER_EXE="$<TARGET_FILE:hil-controller>"
+  DRONECAN_TEST_NODE="$<TARGET_FILE:dronecan_test_node>"
+  ADRC_PYTHON3="/usr/bin/python3"
+  PYTHON_ALLOCATEE="${PROJECT_SOURCE_DIR}/tests/apps/hil-can/python_allocatee.py")
+add_dependencies(test_hil_controller_escs hil-controller dronecan_test_node)
+adrc_target_defaults(test_hil_controller_escs)
+adrc_gtest(test_hil_controller_escs LABELS vcan process PROPERTIES RUN_SERIAL TRUE TIMEOUT 240)
