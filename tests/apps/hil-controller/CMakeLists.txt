@@ -16,10 +16,10 @@ add_executable(test_hil_controller_escs test_hil_controller_escs.cpp)
 target_link_libraries(test_hil_controller_escs PRIVATE adrc_hil_process_support
                       nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_hil_controller_escs PRIVATE
-  HIL_CONTROLLER_EXE="$<TARGET_FILE:hil-controller>"
+  HIL_CONTROLLER_EXE="$<TARGET_FILE:hil-controller>" HIL_PLANT_EXE="$<TARGET_FILE:hil-plant>"
   DRONECAN_TEST_NODE="$<TARGET_FILE:dronecan_test_node>"
   ADRC_PYTHON3="/usr/bin/python3"
   PYTHON_ALLOCATEE="${PROJECT_SOURCE_DIR}/tests/apps/hil-can/python_allocatee.py")
-add_dependencies(test_hil_controller_escs hil-controller dronecan_test_node)
+add_dependencies(test_hil_controller_escs hil-controller hil-plant dronecan_test_node)
 adrc_target_defaults(test_hil_controller_escs)
 adrc_gtest(test_hil_controller_escs LABELS vcan process PROPERTIES RUN_SERIAL TRUE TIMEOUT 240)

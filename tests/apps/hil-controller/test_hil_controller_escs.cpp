@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <csignal>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -70,35 +71,53 @@ TEST_F(HilControllerEscs, AllocatesAnAnonymousNodeDuringARunAndKeepsItsIdInTheTa
     const std::filesystem::path log = dir / ("run" + std::to_string(run));
     // Given hil-controller running in esc actuation with its defaults (the table of run 0 is
     // given to run 1),
-    std::vector<std::string> more = {"--duration", "14"};
-    if (run == 1) more = {"--duration", "14", "--dna-table", (dir / "run0" / "dna-table.txt").string()};
-    ChildProcess controller(controller_argv(log, more), (dir / "controller.out").string());
+    std::vector<std::string> more = {"--duration", "24"};
+    if (run == 1) more = {"--duration", "24", "--dna-table", (dir / "run0" / "dna-table.txt").string()};
+    ChildProcess controller(controller_argv(log, more),
+                            (dir / ("controller" + std::to_string(run) + ".out")).string());
+    // and the plant closing the loop in run 0 (so that the RT loop's allocations are counted),
+    std::optional<ChildProcess> plant;
+    if (run == 0) {
+      plant.emplace(test::with_sets(test::program_args(HIL_PLANT_EXE, test::scenario_file("paper"),
+                                                       iface_, log / "plant",
+                                                       {"--actuation", "esc", "--duration", "0",
+                                                        "--no-dds"}),
+                                    test::rate_overrides()),
+                    (dir / "plant.out").string());
+    }
     // when an anonymous node asks for an ID,
-    auto allocatee = python_allocatee(uid, 12.0);
-    const std::optional<std::string> line = wait_for_line(*allocatee, "allocated", 13s);
+    auto allocatee = python_allocatee(uid, 20.0);
+    const std::optional<std::string> line = wait_for_line(*allocatee, "allocated", 21s);
     // then it gets one, the same one in both runs,
     ASSERT_TRUE(line) << "no allocation in run " << run << "\n"
-                      << test::read_text(dir / "controller.out");
+                      << test::read_text(dir / ("controller" + std::to_string(run) + ".out"));
     const int id = std::stoi(line->substr(line->find(' ') + 1));
     EXPECT_GE(id, 1);
     EXPECT_LE(id, 125);
     if (run == 0) first_id = id;
     EXPECT_EQ(id, first_id) << "the table file did not keep the allocation";
-    const std::optional<int> code = controller.wait_for(30s);
+    const std::optional<int> code = controller.wait_for(40s);
     ASSERT_TRUE(code);
-    ASSERT_EQ(*code, 0) << test::read_text(dir / "controller.out");
-    // the controller says so, records it, and its RT loop allocated nothing meanwhile.
+    ASSERT_EQ(*code, 0) << test::read_text(dir / ("controller" + std::to_string(run) + ".out"));
+    if (plant) {
+      plant->signal(SIGTERM);
+      EXPECT_EQ(plant->wait_for(10s).value_or(-1), 0) << test::read_text(dir / "plant.out");
+    }
+    // the controller says so and records it, and (run 0, with the plant) its RT loop allocated
+    // nothing meanwhile.
     const Json s = read_json(log / "controller-summary.json");
     ASSERT_TRUE(s.contains("bus_services")) << s.dump(2);
-    EXPECT_GE(s["bus_services"]["allocations"].get<int>(), run == 0 ? 1 : 0) << s.dump(2);
-    EXPECT_TRUE(s["allocations"]["counted"].get<bool>()) << s.dump(2);
-    EXPECT_EQ(s["allocations"]["count"].get<int>(), 0) << s.dump(2);
+    EXPECT_GE(s["bus_services"]["allocations"].get<int>(), 1) << s.dump(2);
+    if (run == 0) {
+      EXPECT_TRUE(s["allocations"]["counted"].get<bool>()) << s.dump(2);
+      EXPECT_EQ(s["allocations"]["count"].get<int>(), 0) << s.dump(2);
+    }
   }
   const std::string table = test::read_text(dir / "run0" / "dna-table.txt");
   EXPECT_NE(table.find(std::to_string(first_id) + " " + uid), std::string::npos) << table;
-  EXPECT_NE(test::read_text(dir / "controller.out").find("dna: node " + std::to_string(first_id)),
+  EXPECT_NE(test::read_text(dir / "controller0.out").find("dna: node " + std::to_string(first_id)),
             std::string::npos)
-      << test::read_text(dir / "controller.out");
+      << test::read_text(dir / "controller0.out");
 }
 
 TEST_F(HilControllerEscs, NoDnaLeavesAnAnonymousNodeWithoutAnId) {
@@ -107,7 +126,7 @@ TEST_F(HilControllerEscs, NoDnaLeavesAnAnonymousNodeWithoutAnId) {
                           (dir / "controller.out").string());
   auto allocatee = python_allocatee("b1b2b3b4b5b6b7b8b9babbbcbdbebf10", 5.0);
   EXPECT_FALSE(wait_for_line(*allocatee, "allocated", 7s));
-  EXPECT_EQ(allocatee->wait(3s).value_or(-1), 1);
+  EXPECT_EQ(allocatee->wait(15s).value_or(-1), 1);  // "timeout" (python starts slowly in UML)
   ASSERT_EQ(controller.wait_for(30s).value_or(-1), 0) << test::read_text(dir / "controller.out");
   EXPECT_FALSE(std::filesystem::exists(dir / "c" / "dna-table.txt"));
 }
