@@ -17,6 +17,8 @@
 #include "can/bench_frames.hpp"
 #include "can/candump_parse.hpp"
 #include "can/dronecan/messages.hpp"
+#include "can/dronecan/param.hpp"
+#include "can/dronecan/protocol_types.hpp"
 #include "golden_frames.hpp"
 
 namespace dc = adrc::can::dronecan;
@@ -57,6 +59,31 @@ ProcessResult run(const std::string& cmd) {
 
 std::string hil_can() {
   return HIL_CAN_EXE;
+}
+
+// GetSet request 127 -> 42, priority 24, transfer ID 0: ESC_INDEX = 2 (19 bytes, three frames),
+// as candump log lines after the first one's "ID#".
+std::string getset_frames() {
+  dc::GetSet::Request q;
+  q.value = dc::param::Value::integer(2);
+  q.name.assign("ESC_INDEX");
+  dc::Payload p;
+  const std::size_t n = *dc::encode(q, p);
+  dc::TxFrames tx;
+  dc::encode_transfer({dc::GetSet::kDataTypeId, dc::GetSet::kSignature, 24,
+                       dc::TransferKind::service_request, 127, 42, 0},
+                      {p.data(), n}, tx);
+  std::string out;
+  for (std::size_t i = 0; i < tx.count; ++i) {
+    if (i > 0) out += "(2.000000) vcan0 180BAAFF#";
+    for (std::size_t k = 0; k < tx.frames[i].len; ++k) {
+      char b[3];
+      std::snprintf(b, sizeof b, "%02X", tx.frames[i].data[k]);
+      out += b;
+    }
+    out += "\n";
+  }
+  return out;
 }
 
 std::vector<Json> json_lines(const std::string& text) {
@@ -315,6 +342,47 @@ TEST_F(HilCanDecode, TextOutputNamesEachTransferAndItsFields) {
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), static_cast<long>(expected_.size()));
 }
 
+TEST(HilCanDecodeNodeTypes, TheSpecificationsAllocationExchangeAndServicesDecode) {
+  // The allocation exchange printed in the DroneCAN specification (section 6), then a GetSet
+  // request from 127 to 42 (ESC_INDEX = 2, three frames) and RestartNode's response.
+  const std::string log = temp_path("alloc.log");
+  std::ofstream(log) << "(1.117000) vcan0 1EEE8100#0144C08B635E05C0\n"
+                        "(1.117000) vcan0 1E000101#0044C08B635E05C0\n"
+                        "(1.406000) vcan0 1EEBE500#00F4BC1096DF11C1\n"
+                        "(1.406000) vcan0 1E000101#05B00044C08B6381\n"
+                        "(1.406000) vcan0 1E000101#5E05F4BC1096DF21\n"
+                        "(1.406000) vcan0 1E000101#1141\n"
+                        "(1.485000) vcan0 1E41E100#00A8BA5447C2\n"
+                        "(1.485000) vcan0 1E000101#29BAFA44C08B6382\n"
+                        "(1.485000) vcan0 1E000101#5E05F4BC1096DF22\n"
+                        "(1.485000) vcan0 1E000101#11A8BA544742\n"
+                        "(2.000000) vcan0 180BAAFF#" + getset_frames() +
+                        "(2.100000) vcan0 18057FAA#80C5\n";
+  const ProcessResult r = run(hil_can() + " decode --json --strict " + log);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::vector<Json> got = json_lines(r.out);
+  ASSERT_EQ(got.size(), 8u) << r.out;
+  EXPECT_EQ(got[0]["type"], "uavcan.protocol.dynamic_node_id.Allocation");
+  EXPECT_EQ(got[0]["anonymous"], true);
+  EXPECT_EQ(got[0]["first_part_of_unique_id"], true);
+  EXPECT_EQ(got[0]["unique_id"], "44c08b635e05");
+  EXPECT_EQ(got[1]["source_node"], 1);
+  EXPECT_FALSE(got[1].contains("anonymous"));
+  EXPECT_EQ(got[3]["unique_id"], "44c08b635e05f4bc1096df11");
+  EXPECT_EQ(got[5]["node_id"], 125);
+  EXPECT_EQ(got[5]["unique_id"], "44c08b635e05f4bc1096df11a8ba5447");
+  EXPECT_EQ(got[6]["type"], "uavcan.protocol.param.GetSet");
+  EXPECT_EQ(got[6]["kind"], "request");
+  EXPECT_EQ(got[6]["destination_node"], 42);
+  EXPECT_EQ(got[6]["name"], "ESC_INDEX");
+  EXPECT_EQ(got[6]["value"], 2);
+  EXPECT_EQ(got[6]["value_type"], "integer");
+  EXPECT_EQ(got[7]["type"], "uavcan.protocol.RestartNode");
+  EXPECT_EQ(got[7]["kind"], "response");
+  EXPECT_EQ(got[7]["ok"], true);
+  std::remove(log.c_str());
+}
+
 TEST(HilCanUsage, HelpAndBadUsage) {
   EXPECT_EQ(run(hil_can() + " --help").status, 0);
   const ProcessResult dh = run(hil_can() + " decode --help");
@@ -332,6 +400,47 @@ TEST(HilCanUsage, HelpAndBadUsage) {
   EXPECT_NE(run(hil_can() + " busload --escs 0").status, 0);
   EXPECT_NE(run(hil_can() + " busload --actuation warp").status, 0);
   EXPECT_NE(run(hil_can() + " busload --bitrate 0").status, 0);
+}
+
+TEST(HilCanUsage, DronecanCommandsHaveHelpAndExit2OnBadUsage) {
+  for (const char* cmd : {"dna", "nodes", "param", "restart", "esc-test"}) {
+    const ProcessResult h = run(hil_can() + " " + cmd + " --help");
+    EXPECT_EQ(h.status, 0) << cmd;
+    EXPECT_NE(h.out.find("--node-id"), std::string::npos) << cmd << ": " << h.out;
+    EXPECT_EQ(run(hil_can() + " " + cmd).status, 2) << cmd << " without IFACE";
+  }
+  EXPECT_EQ(run(hil_can() + " param vcan0").status, 2);             // NODE is required
+  EXPECT_EQ(run(hil_can() + " param vcan0 0").status, 2);           // node 0 is not a node
+  EXPECT_EQ(run(hil_can() + " param vcan0 128").status, 2);
+  EXPECT_EQ(run(hil_can() + " restart vcan0 200").status, 2);
+  EXPECT_EQ(run(hil_can() + " nodes vcan0 --node-id 0").status, 2);
+  EXPECT_EQ(run(hil_can() + " dna vcan0 --attempts 9").status, 2);
+  EXPECT_EQ(run(hil_can() + " esc-test vcan0 20 0.1 1").status, 2);  // index 0..19
+  EXPECT_EQ(run(hil_can() + " esc-test vcan0 0 1.5 1").status, 2);   // throttle -1..1
+  EXPECT_EQ(run(hil_can() + " esc-test vcan0 0 0.1").status, 2);     // SECONDS is required
+  EXPECT_EQ(run(hil_can() + " esc-test vcan0 0 0.1 0").status, 2);
+  const ProcessResult both = run(hil_can() + " param nosuch0 5 --save --erase");
+  EXPECT_EQ(both.status, 2);
+  EXPECT_NE(both.err.find("--save and --erase"), std::string::npos) << both.err;
+}
+
+TEST(HilCanUsage, DronecanCommandsOnAMissingInterfaceAreClearErrors) {
+  // Exit 1 with what to do: no SocketCAN in this kernel, or no such interface where there is.
+  for (const std::string cmd : {"dna nosuch0", "nodes nosuch0", "param nosuch0 5",
+                                "restart nosuch0 5", "esc-test nosuch0 0 0.1 1"}) {
+    const ProcessResult r = run(hil_can() + " " + cmd);
+    EXPECT_EQ(r.status, 1) << cmd << ": " << r.err;
+    EXPECT_NE(r.err.find("nosuch0"), std::string::npos) << cmd << ": " << r.err;
+    EXPECT_NE(r.err.find("error: "), std::string::npos) << cmd << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << cmd << ": " << r.out;
+  }
+  // A corrupt allocation table stops the server before it joins the bus.
+  const std::string table = temp_path("corrupt.table");
+  std::ofstream(table) << "adrc-hil-dna-table 1\n125 zz allocated\nend 1\n";
+  const ProcessResult r = run(hil_can() + " dna nosuch0 --table " + table);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find(table + ":2: unique ID 'zz' is not 32 hex digits"), std::string::npos) << r.err;
+  std::remove(table.c_str());
 }
 
 TEST(HilCanStatus, NonCanAndMissingInterfacesAreClearErrors) {
