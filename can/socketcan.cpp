@@ -331,26 +331,17 @@ void Socket::close() noexcept {
   fd_ = -1;
 }
 
-RecvResult Socket::read_queued(Frame& out) noexcept {
-  RecvResult r;
-  canfd_frame raw;
-  iovec iov{&raw, sizeof(raw)};
-  alignas(cmsghdr) unsigned char
-      control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))];
-  msghdr msg{};
-  msg.msg_iov = &iov;
-  msg.msg_iovlen = 1;
-  msg.msg_control = control;
-  msg.msg_controllen = sizeof(control);
+namespace {
+constexpr std::size_t kControlBytes =
+    CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t));
+}  // namespace
 
-  const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
-  if (n < 0) {
-    if (errno == EAGAIN || errno == EWOULDBLOCK) return r;  // timeout: nothing queued
-    r.status = RecvStatus::error;
-    r.errno_value = errno;
-    return r;
-  }
-  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+RecvResult Socket::parse_received(const void* msg_ptr, std::size_t bytes, const void* raw_ptr,
+                                  Frame& out) noexcept {
+  RecvResult r;
+  const auto* msg = static_cast<const msghdr*>(msg_ptr);
+  const auto& raw = *static_cast<const canfd_frame*>(raw_ptr);
+  for (cmsghdr* c = CMSG_FIRSTHDR(msg); c != nullptr; c = CMSG_NXTHDR(const_cast<msghdr*>(msg), c)) {
     if (c->cmsg_level != SOL_SOCKET) continue;
     if (c->cmsg_type == SCM_TIMESTAMPNS) {
       timespec ts;
@@ -363,9 +354,9 @@ RecvResult Socket::read_queued(Frame& out) noexcept {
       last_ovfl_ = total;
     }
   }
-  r.own = (msg.msg_flags & MSG_CONFIRM) != 0;
-  r.local = (msg.msg_flags & MSG_DONTROUTE) != 0;
-  switch (kernel::decode(raw, static_cast<std::size_t>(n), out)) {
+  r.own = (msg->msg_flags & MSG_CONFIRM) != 0;
+  r.local = (msg->msg_flags & MSG_DONTROUTE) != 0;
+  switch (kernel::decode(raw, bytes, out)) {
     case kernel::Decoded::data:
       r.status = RecvStatus::frame;
       break;
@@ -379,6 +370,66 @@ RecvResult Socket::read_queued(Frame& out) noexcept {
       break;
   }
   return r;
+}
+
+RecvResult Socket::read_queued(Frame& out) noexcept {
+  RecvResult r;
+  canfd_frame raw;
+  iovec iov{&raw, sizeof(raw)};
+  alignas(cmsghdr) unsigned char control[kControlBytes];
+  msghdr msg{};
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = control;
+  msg.msg_controllen = sizeof(control);
+
+  const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
+  if (n < 0) {
+    if (errno == EAGAIN || errno == EWOULDBLOCK) return r;  // timeout: nothing queued
+    r.status = RecvStatus::error;
+    r.errno_value = errno;
+    return r;
+  }
+  return parse_received(&msg, static_cast<std::size_t>(n), &raw, out);
+}
+
+int Socket::receive_queued(Frame* out, RecvResult* results, std::size_t count) noexcept {
+  if (count > kMaxBatch) count = kMaxBatch;
+  if (count == 0) return 0;
+  canfd_frame raw[kMaxBatch];
+  iovec iov[kMaxBatch];
+  alignas(cmsghdr) unsigned char control[kMaxBatch][kControlBytes];
+  mmsghdr msgs[kMaxBatch];
+  for (std::size_t i = 0; i < count; ++i) {
+    iov[i] = iovec{&raw[i], sizeof(raw[i])};
+    msgs[i] = mmsghdr{};
+    msgs[i].msg_hdr.msg_iov = &iov[i];
+    msgs[i].msg_hdr.msg_iovlen = 1;
+    msgs[i].msg_hdr.msg_control = control[i];
+    msgs[i].msg_hdr.msg_controllen = kControlBytes;
+  }
+  const int n = ::recvmmsg(fd_, msgs, static_cast<unsigned>(count), MSG_DONTWAIT, nullptr);
+  if (n < 0) {
+    if (errno == EAGAIN || errno == EWOULDBLOCK) return 0;
+    results[0] = RecvResult{};
+    results[0].status = RecvStatus::error;
+    results[0].errno_value = errno;
+    return -1;
+  }
+  for (int i = 0; i < n; ++i) {
+    results[i] = parse_received(&msgs[i].msg_hdr, msgs[i].msg_len, &raw[i], out[i]);
+  }
+  return n;
+}
+
+int Socket::wait_readable(std::int64_t timeout_ns) noexcept {
+  if (timeout_ns < 0) timeout_ns = 0;
+  const timespec ts{static_cast<time_t>(timeout_ns / 1'000'000'000),
+                    static_cast<long>(timeout_ns % 1'000'000'000)};
+  pollfd p{fd_, POLLIN, 0};
+  const int ready = ::ppoll(&p, 1, &ts, nullptr);
+  if (ready < 0) return errno == EINTR ? 0 : -1;
+  return ready > 0 ? 1 : 0;
 }
 
 RecvResult Socket::receive(Frame& out, std::int64_t timeout_ns) noexcept {
@@ -406,22 +457,61 @@ RecvResult Socket::receive(Frame& out, std::int64_t timeout_ns) noexcept {
   }
 }
 
+SendStatus Socket::classify_send_errno(int err) noexcept {
+  last_send_errno_ = err;
+  if (err == ENOBUFS) {
+    ++sent_dropped_;
+    return SendStatus::dropped_enobufs;
+  }
+  if (err == EAGAIN || err == EWOULDBLOCK) {
+    ++sent_dropped_;
+    return SendStatus::dropped_would_block;
+  }
+  return SendStatus::error;
+}
+
 SendStatus Socket::send(const Frame& frame) noexcept {
   if (!frame_is_valid(frame) || (frame.fd && !fd_enabled_)) return SendStatus::invalid_frame;
   canfd_frame raw;
   const std::size_t bytes = kernel::encode(frame, raw);
   const ssize_t n = ::send(fd_, &raw, bytes, MSG_DONTWAIT);
   if (n == static_cast<ssize_t>(bytes)) return SendStatus::ok;
-  last_send_errno_ = n < 0 ? errno : EIO;  // CAN_RAW writes whole frames or nothing
-  if (last_send_errno_ == ENOBUFS) {
-    ++sent_dropped_;
-    return SendStatus::dropped_enobufs;
+  return classify_send_errno(n < 0 ? errno : EIO);  // CAN_RAW writes whole frames or nothing
+}
+
+std::size_t Socket::send_many(const Frame* frames, SendStatus* status, std::size_t count) noexcept {
+  if (count > kMaxBatch) count = kMaxBatch;
+  canfd_frame raw[kMaxBatch];
+  iovec iov[kMaxBatch];
+  mmsghdr msgs[kMaxBatch];
+  std::size_t index[kMaxBatch];  // msgs[k] carries frames[index[k]]
+  std::size_t queued = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!frame_is_valid(frames[i]) || (frames[i].fd && !fd_enabled_)) {
+      status[i] = SendStatus::invalid_frame;
+      continue;
+    }
+    iov[queued] = iovec{&raw[queued], kernel::encode(frames[i], raw[queued])};
+    msgs[queued] = mmsghdr{};
+    msgs[queued].msg_hdr.msg_iov = &iov[queued];
+    msgs[queued].msg_hdr.msg_iovlen = 1;
+    index[queued] = i;
+    ++queued;
   }
-  if (last_send_errno_ == EAGAIN || last_send_errno_ == EWOULDBLOCK) {
-    ++sent_dropped_;
-    return SendStatus::dropped_would_block;
+  std::size_t sent = 0;
+  std::size_t k = 0;
+  while (k < queued) {  // bounded: every pass settles at least one frame
+    const int n = ::sendmmsg(fd_, &msgs[k], static_cast<unsigned>(queued - k), MSG_DONTWAIT);
+    if (n > 0) {
+      for (int j = 0; j < n; ++j) status[index[k + static_cast<std::size_t>(j)]] = SendStatus::ok;
+      k += static_cast<std::size_t>(n);
+      sent += static_cast<std::size_t>(n);
+      continue;
+    }
+    status[index[k]] = classify_send_errno(n < 0 ? errno : EIO);  // dropped, never retried
+    ++k;
   }
-  return SendStatus::error;
+  return sent;
 }
 
 }  // namespace adrc::can

@@ -152,6 +152,20 @@ class Socket {
   // RT-safe: no allocation, no lock; one system call.
   SendStatus send(const Frame& frame) noexcept;
 
+  // The lean calls of a real-time loop (hil/loop/can_bus.hpp), with no clock read:
+  // Every frame already queued, up to `count` (at most kMaxBatch), in one recvmmsg without
+  // waiting: fills out[i] and results[i] for i < the returned count; 0: nothing queued; -1: the
+  // socket failed (errno_value in results[0]). RT-safe.
+  static constexpr std::size_t kMaxBatch = 16;
+  int receive_queued(Frame* out, RecvResult* results, std::size_t count) noexcept;
+  // Waits up to timeout_ns for a frame to be queued, in one ppoll (no clock read: a signal or a
+  // spurious wake-up ends it early, as false). 1: readable, 0: not (yet), -1: failed (errno). RT-safe.
+  int wait_readable(std::int64_t timeout_ns) noexcept;
+  // Sends frames[0..count) in order in one sendmmsg (more only after a failed frame, which is
+  // counted as send() counts it and not retried); status[i] says what became of frame i.
+  // count at most kMaxBatch. Returns how many went out. RT-safe.
+  std::size_t send_many(const Frame* frames, SendStatus* status, std::size_t count) noexcept;
+
   // Frames the kernel dropped because this socket's receive queue was full, as of the last
   // frame received (SO_RXQ_OVFL reports the count with the next frame that does get queued).
   // RT-safe.
@@ -173,6 +187,9 @@ class Socket {
  private:
   Socket(int fd, std::string iface, bool fd_enabled) noexcept;
   RecvResult read_queued(Frame& out) noexcept;
+  RecvResult parse_received(const void* msg, std::size_t bytes, const void* raw,
+                            Frame& out) noexcept;
+  SendStatus classify_send_errno(int err) noexcept;
   void close() noexcept;
 
   int fd_ = -1;

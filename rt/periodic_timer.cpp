@@ -19,7 +19,10 @@ void PeriodicTimer::start(std::int64_t start_ns) noexcept {
 }
 
 Wakeup PeriodicTimer::wait() noexcept {
-  const std::int64_t now_ns = monotonic_now_ns();
+  return wait_from(monotonic_now_ns());
+}
+
+Wakeup PeriodicTimer::wait_from(std::int64_t now_ns) noexcept {
   if (!started_) start(now_ns);
   const ScheduleStep step = skip_to_next_boundary(next_ns_, now_ns, period_ns_);
   if (step.skipped_periods > 0) {

@@ -46,6 +46,10 @@ class PeriodicTimer {
   // Sleeps until the next boundary (applying the overrun policy first) and returns the wake-up.
   // RT-safe: no allocation, no lock; one clock_gettime before and one after the sleep.
   Wakeup wait() noexcept;
+  // The same with the caller's latest clock reading as "now" (e.g. the previous wake-up's
+  // woke_ns): one clock read (after the sleep) instead of two. A boundary that passed since
+  // now_ns is not skipped at once: the late wake-up shows it, and the next wait skips. RT-safe.
+  Wakeup wait_from(std::int64_t now_ns) noexcept;
 
   // The boundary the next wait() will sleep to, before the overrun policy. RT-safe.
   std::int64_t next_deadline_ns() const noexcept { return next_ns_; }

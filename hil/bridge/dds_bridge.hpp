@@ -24,6 +24,7 @@
 // except the conversions, which are pure.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -136,13 +137,25 @@ class DdsNode {
   DdsNode(const DdsNode&) = delete;
   DdsNode& operator=(const DdsNode&) = delete;
 
-  // For the RT loop's set_telemetry_tap(). Not RT-safe (call before the loop starts). In lockstep
-  // the tap does not ring: time is not real there, and a wake-up per sample would only cost CPU
-  // (in User-Mode Linux a context switch costs about a millisecond); the writer polls every 10 ms.
+  // For the RT loop's set_telemetry_tap(). Not RT-safe (call before the loop starts).
+  // Realtime: the tap rings the writer once per batch of about 2 ms of samples (one wake-up and
+  // one eventfd write per batch, not per sample; docs/benchmarks.md), never waits. Lockstep:
+  // time is not real there, so the RT loop may wait for the writer: a full queue makes the tap
+  // wait for room instead of dropping (no sample lost), and it rings only at half a queue (the
+  // writer polls every 10 ms).
   TelemetryTap<R> tap() noexcept {
-    return TelemetryTap<R>(&queue_, config_.options.telemetry_decimation,
-                           config_.mode == RunMode::lockstep ? nullptr : &bell_, &loop_status_);
+    const bool lockstep = config_.mode == RunMode::lockstep;
+    const std::int64_t per_sample_ns =
+        config_.period_ns * static_cast<std::int64_t>(config_.options.telemetry_decimation);
+    const std::size_t batch =
+        lockstep ? queue_.capacity() / 2
+                 : static_cast<std::size_t>(std::max<std::int64_t>(
+                       1, std::min<std::int64_t>(kRingEveryNs / std::max<std::int64_t>(per_sample_ns, 1),
+                                                 64)));
+    return TelemetryTap<R>(&queue_, config_.options.telemetry_decimation, &bell_, &loop_status_,
+                           batch, lockstep);
   }
+  static constexpr std::int64_t kRingEveryNs = 2'000'000;
   // Writes what is queued, publishes the last BenchStatus, joins. Idempotent. Call it after the
   // RT thread has ended, so that the last status carries its final counters.
   void stop();

@@ -2,8 +2,9 @@
 // into an rt::SpscQueue and hands each to every sink (the CSV file). The DDS writer has a queue of
 // its own (hil/loop/telemetry_tap.hpp), so that a stalled DDS thread never costs the log a record.
 //
-// The thread polls the queue (it sleeps `idle_sleep` when the queue is empty), so the RT thread
-// never waits for it; a full queue drops records on the RT side (SpscQueue::dropped()).
+// The thread polls the queue (it sleeps `idle_sleep`, 20 ms, when the queue is empty: 8192
+// records ride out 8 s at 1 kHz, and a wake-up costs system calls), so the RT thread never waits
+// for it; a full queue drops records on the RT side (SpscQueue::dropped()).
 // stop() lets it empty the queue first and then flushes every sink. Not RT-safe (a normal
 // thread, files, allocation).
 #pragma once
@@ -82,7 +83,7 @@ class RecordDrain {
  public:
   // Starts the thread. The queue and the sinks must outlive the drain.
   RecordDrain(rt::SpscQueue<R>& queue, std::vector<RecordSink<R>*> sinks,
-              std::chrono::milliseconds idle_sleep = std::chrono::milliseconds(5))
+              std::chrono::milliseconds idle_sleep = std::chrono::milliseconds(20))
       : queue_(queue), sinks_(std::move(sinks)), idle_sleep_(idle_sleep) {
     thread_ = std::thread([this] { body(); });
   }

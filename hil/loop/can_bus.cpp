@@ -1,5 +1,7 @@
 #include "hil/loop/can_bus.hpp"
 
+#include <algorithm>
+#include <cerrno>
 #include <ctime>
 #include <utility>
 
@@ -42,23 +44,65 @@ CanBus CanBus::open(const std::string& iface, BusRole role, bool fd) {
   return CanBus(can::Socket::open(iface, bus_options(role, fd)));
 }
 
+CanBus::CanBus(can::Socket socket) noexcept
+    : socket_(std::move(socket)), realtime_minus_monotonic_ns_(realtime_minus_monotonic_ns()) {}
+
 std::int64_t realtime_minus_monotonic_ns() noexcept {
   timespec real{};
   clock_gettime(CLOCK_REALTIME, &real);
   return rt::to_ns(real) - rt::monotonic_now_ns();
 }
 
+bool CanBus::refill(std::int64_t timeout_ns) noexcept {
+  rx_count_ = 0;
+  rx_next_ = 0;
+  bool waited = false;
+  if (!rx_maybe_queued_ && timeout_ns > 0) {  // not waiting: one read all the same
+    waited = true;
+    const int ready = socket_.wait_readable(timeout_ns);
+    if (ready < 0) {
+      rx_error_ = can::RecvResult{};
+      rx_error_.status = can::RecvStatus::error;
+      rx_error_.errno_value = errno;
+      return false;
+    }
+    if (ready == 0) return false;
+  }
+  const int n = socket_.receive_queued(rx_frames_, rx_results_, can::Socket::kMaxBatch);
+  if (n < 0) {
+    rx_error_ = rx_results_[0];
+    rx_maybe_queued_ = false;
+    return false;
+  }
+  rx_count_ = static_cast<std::size_t>(n);
+  if (n > 0) ++batches_;
+  rx_maybe_queued_ = rx_count_ == can::Socket::kMaxBatch;
+  if (n == 0 && timeout_ns > 0 && !waited) return refill(timeout_ns);  // now wait, once
+  return n > 0;
+}
+
 can::RecvStatus CanBus::receive(can::Frame& out, std::int64_t timeout_ns, RxTime& time) noexcept {
-  const can::RecvResult r = socket_.receive(out, timeout_ns);
-  time.woke_ns = rt::monotonic_now_ns();
+  if (rx_next_ == rx_count_ && !refill(timeout_ns)) {
+    if (rx_error_.status == can::RecvStatus::error) {
+      rx_error_.status = can::RecvStatus::timeout;  // reported once
+      ++rx_.errors;
+      return can::RecvStatus::error;
+    }
+    return can::RecvStatus::timeout;
+  }
+  const can::RecvResult& r = rx_results_[rx_next_];
+  out = rx_frames_[rx_next_];
+  ++rx_next_;
   switch (r.status) {
     case can::RecvStatus::frame:
       ++rx_.frames;
+      if (++frames_since_offset_ >= kOffsetRefreshFrames) {  // 2 clock reads per 4096 frames
+        frames_since_offset_ = 0;
+        realtime_minus_monotonic_ns_ = realtime_minus_monotonic_ns();
+      }
       time.kernel_realtime_ns = r.timestamp_ns;
-      time.rx_ns =
-          r.timestamp_ns != 0 ? r.timestamp_ns - realtime_minus_monotonic_ns() : time.woke_ns;
-      // A stamp a little in the future (clock read order) is taken as now.
-      if (time.rx_ns > time.woke_ns) time.rx_ns = time.woke_ns;
+      // No stamp (timestamps off): the caller's last clock reading.
+      time.rx_ns = r.timestamp_ns != 0 ? r.timestamp_ns - realtime_minus_monotonic_ns_ : time.woke_ns;
       break;
     case can::RecvStatus::error_frame:
       ++rx_.error_frames;
@@ -73,21 +117,26 @@ can::RecvStatus CanBus::receive(can::Frame& out, std::int64_t timeout_ns, RxTime
 }
 
 std::size_t CanBus::send(const TxBatch& batch) noexcept {
+  const std::span<const can::Frame> frames = batch.view();
   std::size_t n = 0;
-  for (const can::Frame& f : batch.view()) {
-    switch (socket_.send(f)) {
-      case can::SendStatus::ok:
-        ++tx_.sent;
-        ++n;
-        break;
-      case can::SendStatus::dropped_enobufs:
-      case can::SendStatus::dropped_would_block:
-        ++tx_.dropped;
-        break;
-      case can::SendStatus::invalid_frame:
-      case can::SendStatus::error:
-        ++tx_.errors;
-        break;
+  can::SendStatus status[can::Socket::kMaxBatch];
+  for (std::size_t at = 0; at < frames.size(); at += can::Socket::kMaxBatch) {
+    const std::size_t count = std::min(frames.size() - at, can::Socket::kMaxBatch);
+    n += socket_.send_many(frames.data() + at, status, count);
+    for (std::size_t i = 0; i < count; ++i) {
+      switch (status[i]) {
+        case can::SendStatus::ok:
+          ++tx_.sent;
+          break;
+        case can::SendStatus::dropped_enobufs:
+        case can::SendStatus::dropped_would_block:
+          ++tx_.dropped;
+          break;
+        case can::SendStatus::invalid_frame:
+        case can::SendStatus::error:
+          ++tx_.errors;
+          break;
+      }
     }
   }
   return n;

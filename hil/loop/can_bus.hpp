@@ -7,6 +7,11 @@
 //   plant receives       bench commands (TorqueCommand 0x0C0, TorqueCommandFd 0x0C8),
 //                        esc.RawCommand, safety.ArmingStatus, NodeStatus
 //
+// The lean path of a real-time loop (docs/benchmarks.md, "system calls per cycle"): receive()
+// reads every frame already queued in one recvmmsg and hands them out one by one; once the queue
+// was found empty it waits in one ppoll before reading again. It reads no clock: the kernel's
+// receive stamp (CLOCK_REALTIME) becomes CLOCK_MONOTONIC through an offset measured at open()
+// and again every kOffsetRefreshFrames frames. send() sends a whole batch in one sendmmsg.
 // open() is not RT-safe (throws can::SocketError with what to do); receive() and send() are.
 #pragma once
 
@@ -44,12 +49,27 @@ class CanBus {
   // no CAN FD on the interface when fd is asked, ...) with the message to print. Not RT-safe.
   static CanBus open(const std::string& iface, BusRole role, bool fd);
 
-  // Waits up to timeout_ns (<= 0: do not wait) for one frame. RT-safe.
+  // Waits up to timeout_ns (<= 0: do not wait) for one frame. It may return timeout early (a
+  // spurious wake-up): callers loop on their own deadline. Fills time.rx_ns and
+  // time.kernel_realtime_ns of a frame; time.woke_ns is the caller's (it reads the clock, this
+  // does not). RT-safe.
   can::RecvStatus receive(can::Frame& out, std::int64_t timeout_ns, RxTime& time) noexcept;
 
-  // Sends every frame of the batch once, in order; returns how many went out. A full queue
-  // drops the frame (counted). RT-safe.
+  // Sends every frame of the batch once, in order, in one sendmmsg per kMaxBatch frames; returns
+  // how many went out. A full queue drops the frame (counted). RT-safe.
   std::size_t send(const TxBatch& batch) noexcept;
+
+  // True when the frame receive() just returned was the first of a new read (the loop woke
+  // for it); false for the frames that came with it. RT-safe.
+  bool woke_for_last_frame() const noexcept { return rx_next_ == 1; }
+  // Frames may be waiting: read but not handed out yet, or the last read filled its batch (the
+  // kernel may hold more). False: a receive() now would make a system call and likely find
+  // nothing. RT-safe.
+  bool maybe_pending() const noexcept { return rx_next_ < rx_count_ || rx_maybe_queued_; }
+  // Reads that returned frames so far. RT-safe.
+  std::uint64_t batches() const noexcept { return batches_; }
+
+  static constexpr std::uint64_t kOffsetRefreshFrames = 4096;
 
   const BusTxCounters& tx_counters() const noexcept { return tx_; }
   const BusRxCounters& rx_counters() const noexcept { return rx_; }
@@ -57,10 +77,22 @@ class CanBus {
   const can::Socket& socket() const noexcept { return socket_; }
 
  private:
-  explicit CanBus(can::Socket socket) noexcept : socket_(std::move(socket)) {}
+  explicit CanBus(can::Socket socket) noexcept;
+  bool refill(std::int64_t timeout_ns) noexcept;  // false: nothing (timeout) or an error
+
   can::Socket socket_;
   BusTxCounters tx_;
   BusRxCounters rx_;
+  // Frames read by the last recvmmsg, handed out from rx_next_.
+  can::Frame rx_frames_[can::Socket::kMaxBatch];
+  can::RecvResult rx_results_[can::Socket::kMaxBatch];
+  std::size_t rx_count_ = 0;
+  std::size_t rx_next_ = 0;
+  bool rx_maybe_queued_ = true;  // false: the last read left the kernel queue empty
+  can::RecvResult rx_error_;     // the last failed read
+  std::int64_t realtime_minus_monotonic_ns_ = 0;
+  std::uint64_t frames_since_offset_ = 0;
+  std::uint64_t batches_ = 0;
 };
 
 // CLOCK_REALTIME minus CLOCK_MONOTONIC now [ns], to convert kernel time stamps. RT-safe.

@@ -40,7 +40,9 @@ void ControllerLoop::send_and_push(bool have_record) noexcept {
     tap_.status(loop_status());
     return;
   }
+  // The cycle's one clock read: the send time, also the "now" of the next wait.
   rec_.sent_ns = rt::monotonic_now_ns();
+  now_ns_ = rec_.sent_ns;
   rec_.exec_ns = rec_.sent_ns - rec_.woke_ns;
   exec_max_ns_ = std::max(exec_max_ns_, rec_.exec_ns);
   rec_.exec_max_ns = exec_max_ns_;
@@ -58,19 +60,33 @@ void ControllerLoop::send_and_push(bool have_record) noexcept {
 
 void ControllerLoop::run(const rt::StopFlag& stop) noexcept {
   std::optional<rt::AllocationCounter> allocations;
-  timer_.start(rt::monotonic_now_ns());
+  now_ns_ = rt::monotonic_now_ns();
+  timer_.start(now_ns_);
   while (!stop.stop_requested()) {
-    const std::int64_t now = rt::monotonic_now_ns();
-    std::int64_t until = std::min(node_.next_housekeeping_ns(), now + config_.max_wait_ns);
+    std::int64_t until = std::min(node_.next_housekeeping_ns(), now_ns_ + config_.max_wait_ns);
     if (config_.mode == RunMode::realtime) until = std::min(until, timer_.deadline().time_ns());
     tx_.clear();
     ++result_.wakeups;
-    const can::RecvStatus st = bus_.receive(frame_, until - now, time_);
+    const can::RecvStatus st = bus_.receive(frame_, until - now_ns_, time_);
     bool have_record = false;
     if (st == can::RecvStatus::frame) {
+      // The wake-up time costs a clock read (a system call in User-Mode Linux): it is measured
+      // for every kWakeMeasureEvery-th read that woke the loop; otherwise the receive stamp (a
+      // lower bound) stands for it.
+      if (bus_.woke_for_last_frame()) {
+        measured_wake_ = bus_.batches() % kWakeMeasureEvery == 1;
+        woke_ns_ = measured_wake_ ? rt::monotonic_now_ns() : std::max(time_.rx_ns, now_ns_);
+      }
+      time_.woke_ns = std::max(woke_ns_, time_.rx_ns);
       const FrameOutcome o = node_.on_frame(frame_, time_, tx_, rec_);
       if (o == FrameOutcome::sample) {
-        result_.wake.record(timer_.on_event(time_.rx_ns, time_.woke_ns));
+        const rt::Wakeup w = timer_.on_event(time_.rx_ns, time_.woke_ns);
+        if (measured_wake_) {
+          result_.wake.record(w);
+        } else if (w.overrun()) {
+          ++result_.wake.overruns;
+          result_.wake.skipped_periods += w.skipped_periods;
+        }
         ++result_.samples;
         if (allocations) ++result_.counted_samples;
       }
@@ -79,8 +95,9 @@ void ControllerLoop::run(const rt::StopFlag& stop) noexcept {
       if (st == can::RecvStatus::error) {
         ++result_.receive_errors;
         rt::Deadline(until).sleep_until();  // a failing socket must not spin the loop
-        time_.woke_ns = rt::monotonic_now_ns();
       }
+      now_ns_ = rt::monotonic_now_ns();  // a timeout (or a spurious wake-up): the time is needed
+      time_.woke_ns = now_ns_;
       if (config_.mode == RunMode::realtime && time_.woke_ns >= timer_.deadline().time_ns()) {
         timer_.on_timeout();
         result_.wake.record_timeout();

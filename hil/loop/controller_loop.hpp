@@ -8,6 +8,11 @@
 // hil/loop/telemetry_tap.hpp). On a stop request it sends the node's stop frames (zero command,
 // ArmingStatus 0, NodeStatus OFFLINE) and returns.
 //
+// System calls per cycle (docs/benchmarks.md): one ppoll and one recvmmsg for the frames of a
+// sample (hil/loop/can_bus.hpp), one sendmmsg, one clock read (the send time, which is also the
+// "now" of the next wait); the receive stamp is the sample's time, and the wake-up time is read
+// for one wake-up in kWakeMeasureEvery only (the others' records carry woke = rx).
+//
 // After `warmup_samples` samples it counts the thread's heap allocations (rt::AllocationCounter,
 // needs the rt_alloc_counter library linked into the program) until it returns: result().
 // The constructor is not RT-safe (timer validation); run() is noexcept and RT-safe: no
@@ -38,8 +43,12 @@ struct ControllerLoopConfig {
   RunMode mode = RunMode::realtime;
 };
 
+// The wake-up time (a clock read) is measured for one read in this many (docs/benchmarks.md).
+inline constexpr std::uint64_t kWakeMeasureEvery = 16;
+
 struct ControllerLoopResult {
-  rt::LoopStats wake;             // per sample: receive stamp -> thread running; timeouts
+  rt::LoopStats wake;  // receive stamp -> thread running, of every kWakeMeasureEvery-th wake-up
+                       // (skipped periods of every sample); timeouts
   rt::LatencyHistogram response;  // per sample: receive stamp -> command sent
   std::uint64_t wakeups = 0;
   std::uint64_t samples = 0;
@@ -81,6 +90,9 @@ class ControllerLoop {
   RxTime time_;
   ControllerRecord rec_;
   std::int64_t exec_max_ns_ = 0;
+  std::int64_t now_ns_ = 0;   // the last clock reading (normally the last send)
+  std::int64_t woke_ns_ = 0;  // when the loop woke for the current read
+  bool measured_wake_ = false;
   ControllerLoopResult result_;
 };
 

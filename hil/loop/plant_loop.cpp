@@ -78,11 +78,13 @@ bool PlantLoop::wait_for_controller(const rt::StopFlag& stop) noexcept {
 }
 
 void PlantLoop::drain(std::int64_t timeout_ns) noexcept {
-  while (bus_.receive(frame_, timeout_ns, time_) == can::RecvStatus::frame) {
+  // One read for all that is queued (hil/loop/can_bus.hpp), then only what it brought.
+  do {
+    if (bus_.receive(frame_, timeout_ns, time_) != can::RecvStatus::frame) return;
     ++result_.frames_received;
     node_.on_frame(frame_, node_.plant_time_ns());
     timeout_ns = 0;
-  }
+  } while (bus_.maybe_pending());
 }
 
 void PlantLoop::count_allocations_after_warmup() noexcept {
@@ -117,39 +119,49 @@ void PlantLoop::finish_step(double dt_s, std::int64_t tick_ns) noexcept {
 }
 
 void PlantLoop::run_realtime(const rt::StopFlag& stop) noexcept {
-  timer_.start(rt::monotonic_now_ns());
+  // Per cycle: one clock_nanosleep, one clock read (the wake-up), one sendmmsg (the due
+  // esc.Status / NodeStatus of the previous step, then the IMU sample), one recvmmsg.
+  std::int64_t now_ns = rt::monotonic_now_ns();
+  timer_.start(now_ns);
+  tx_.clear();
   while (!stop.stop_requested() && !done()) {
-    const rt::Wakeup w = timer_.wait();
+    const rt::Wakeup w = timer_.wait_from(now_ns);
+    now_ns = w.woke_ns;
     result_.wake.record(w);
-    tx_.clear();
     node_.poll_imu(tx_, static_cast<std::uint64_t>(w.woke_ns / 1000));
-    rec_.imu_sent_ns = rt::monotonic_now_ns();
+    rec_.imu_sent_ns = w.woke_ns;
     if (!tx_.empty()) bus_.send(tx_);
+    tx_.clear();
     drain(0);
     rec_.wake_latency_ns = w.latency_ns();
     rec_.skipped_periods = w.skipped_periods;
     finish_step(period_s_ * static_cast<double>(1 + w.skipped_periods), w.woke_ns);
-    tx_.clear();
-    node_.housekeeping(w.woke_ns, tx_);
-    if (!tx_.empty()) bus_.send(tx_);
+    node_.housekeeping(w.woke_ns, tx_);  // goes out with the next IMU sample
   }
+  if (!tx_.empty()) bus_.send(tx_);
   result_.status = done() ? PlantLoopStatus::finished : PlantLoopStatus::stopped;
 }
 
 void PlantLoop::run_lockstep(const rt::StopFlag& stop) noexcept {
+  // Per cycle: one sendmmsg (the due housekeeping frames of the previous step, then the IMU
+  // sample), one clock read, one ppoll and one recvmmsg for the answer. The answer's kernel
+  // receive stamp is the step's time; the clock is read again only when a wait times out.
   rec_.wake_latency_ns = 0;
   rec_.skipped_periods = 0;
+  std::int64_t now_ns = rt::monotonic_now_ns();
+  tx_.clear();
   while (!done()) {
-    tx_.clear();
     if (!node_.poll_imu(tx_, static_cast<std::uint64_t>(node_.plant_time_ns() / 1000))) {
       // No sample due at this step (an IMU slower than the step): nothing to wait for.
-      finish_step(period_s_, rt::monotonic_now_ns());
+      finish_step(period_s_, now_ns);
       continue;
     }
     matcher_.expect(node_.last_imu_index());
-    rec_.imu_sent_ns = rt::monotonic_now_ns();
+    now_ns = rt::monotonic_now_ns();
+    rec_.imu_sent_ns = now_ns;
     bus_.send(tx_);
-    std::int64_t deadline = rt::monotonic_now_ns() + config_.lockstep_timeout_ns;
+    tx_.clear();
+    std::int64_t deadline = now_ns + config_.lockstep_timeout_ns;
     std::uint32_t resends = 0;
     bool answered = false;
     while (!answered) {
@@ -157,8 +169,7 @@ void PlantLoop::run_lockstep(const rt::StopFlag& stop) noexcept {
         result_.status = PlantLoopStatus::stopped;
         return;
       }
-      const std::int64_t now = rt::monotonic_now_ns();
-      if (now >= deadline) {
+      if (now_ns >= deadline) {
         if (resends >= config_.lockstep_retries) {
           result_.status = PlantLoopStatus::lockstep_timeout;
           result_.failed_step = node_.last_imu_index();
@@ -169,20 +180,26 @@ void PlantLoop::run_lockstep(const rt::StopFlag& stop) noexcept {
         tx_.clear();
         node_.repeat_imu(tx_);
         bus_.send(tx_);
-        deadline = rt::monotonic_now_ns() + config_.lockstep_timeout_ns;
+        tx_.clear();
+        now_ns = rt::monotonic_now_ns();
+        deadline = now_ns + config_.lockstep_timeout_ns;
         continue;
       }
-      if (bus_.receive(frame_, std::min(deadline - now, config_.max_wait_ns), time_) ==
-          can::RecvStatus::frame) {
+      time_.woke_ns = now_ns;
+      const can::RecvStatus st =
+          bus_.receive(frame_, std::min(deadline - now_ns, config_.max_wait_ns), time_);
+      if (st == can::RecvStatus::frame) {
+        now_ns = std::max(now_ns, time_.rx_ns);  // the kernel's stamp: no clock read
         ++result_.frames_received;
         answered = matcher_.on_rx(node_.on_frame(frame_, node_.plant_time_ns()));
+      } else {
+        now_ns = rt::monotonic_now_ns();  // a timeout: the time is needed
       }
     }
-    finish_step(period_s_, time_.woke_ns);
-    tx_.clear();
-    node_.housekeeping(rt::monotonic_now_ns(), tx_);
-    if (!tx_.empty()) bus_.send(tx_);
+    finish_step(period_s_, now_ns);
+    node_.housekeeping(now_ns, tx_);  // goes out with the next IMU sample
   }
+  if (!tx_.empty()) bus_.send(tx_);
   result_.status = PlantLoopStatus::finished;
 }
 

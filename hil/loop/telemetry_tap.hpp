@@ -16,6 +16,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <ctime>
 
 #include "rt/mailbox.hpp"
 #include "rt/spsc_queue.hpp"
@@ -65,16 +66,29 @@ class TelemetryTap {
  public:
   TelemetryTap() noexcept = default;  // off
   // The queue, the bell and the mailbox must outlive the tap; decimation >= 1.
+  // ring_batch: the bell rings once the queue holds this many records (>= 1), so that the
+  // writer wakes once per batch, not per record (its own timeout takes the rest).
+  // wait_when_full (lockstep only, where nothing is real-time): a full queue makes offer() wait
+  // for room, in 200 us sleeps up to 2 s, instead of dropping.
   TelemetryTap(rt::SpscQueue<R>* queue, std::uint32_t decimation, Doorbell* bell,
-               LoopStatusMailbox* status) noexcept
-      : queue_(queue), decimation_(decimation < 1 ? 1 : decimation), bell_(bell), status_(status) {}
+               LoopStatusMailbox* status, std::size_t ring_batch = 1,
+               bool wait_when_full = false) noexcept
+      : queue_(queue),
+        decimation_(decimation < 1 ? 1 : decimation),
+        bell_(bell),
+        status_(status),
+        ring_batch_(ring_batch < 1 ? 1 : ring_batch),
+        wait_when_full_(wait_when_full) {}
 
   // Every decimation-th record offered goes to the queue (a full queue: dropped and counted by
-  // the queue). RT-safe.
+  // the queue; with wait_when_full, after waiting). RT-safe (wait_when_full: bounded sleeps,
+  // for lockstep only).
   void offer(const R& record) noexcept {
     if (queue_ == nullptr) return;
     if (offered_++ % decimation_ != 0) return;
-    if (queue_->try_push(record) && bell_ != nullptr) bell_->ring();
+    if (wait_when_full_ && queue_->size_approx() + 1 >= queue_->capacity()) wait_for_room();
+    if (queue_->try_push(record) && bell_ != nullptr && queue_->size_approx() >= ring_batch_)
+      bell_->ring();
   }
   // Publishes the loop's counters (latest wins). RT-safe.
   void status(const LoopStatus& s) noexcept {
@@ -83,11 +97,21 @@ class TelemetryTap {
   bool enabled() const noexcept { return queue_ != nullptr; }
 
  private:
+  void wait_for_room() noexcept {
+    if (bell_ != nullptr) bell_->ring();
+    for (int i = 0; i < 10'000 && queue_->size_approx() + 1 >= queue_->capacity(); ++i) {
+      timespec ts{0, 200'000};
+      nanosleep(&ts, nullptr);
+    }
+  }
+
   rt::SpscQueue<R>* queue_ = nullptr;
   std::uint64_t decimation_ = 1;
   std::uint64_t offered_ = 0;
   Doorbell* bell_ = nullptr;
   LoopStatusMailbox* status_ = nullptr;
+  std::size_t ring_batch_ = 1;
+  bool wait_when_full_ = false;
 };
 
 }  // namespace adrc::hil
