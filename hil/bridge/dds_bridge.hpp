@@ -140,9 +140,9 @@ class DdsNode {
   // For the RT loop's set_telemetry_tap(). Not RT-safe (call before the loop starts).
   // Realtime: the tap rings the writer once per batch of about 2 ms of samples (one wake-up and
   // one eventfd write per batch, not per sample; docs/benchmarks.md), never waits. Lockstep:
-  // time is not real there, so the RT loop may wait for the writer: a full queue makes the tap
-  // wait for room instead of dropping (no sample lost), and it rings only at half a queue (the
-  // writer polls every 10 ms).
+  // it rings only at half a queue (the writer polls every 10 ms) and drops (counted) when full.
+  // TelemetryTap's wait_when_full would lose nothing, but the writer in User-Mode Linux manages
+  // about 170 samples/s, so a 30 s run would take minutes: off until the writer is faster.
   TelemetryTap<R> tap() noexcept {
     const bool lockstep = config_.mode == RunMode::lockstep;
     const std::int64_t per_sample_ns =
@@ -153,7 +153,7 @@ class DdsNode {
                        1, std::min<std::int64_t>(kRingEveryNs / std::max<std::int64_t>(per_sample_ns, 1),
                                                  64)));
     return TelemetryTap<R>(&queue_, config_.options.telemetry_decimation, &bell_, &loop_status_,
-                           batch, lockstep);
+                           batch, /*wait_when_full=*/false);
   }
   static constexpr std::int64_t kRingEveryNs = 2'000'000;
   // Writes what is queued, publishes the last BenchStatus, joins. Idempotent. Call it after the
