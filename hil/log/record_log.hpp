@@ -4,7 +4,8 @@
 //
 // The thread polls the queue (it sleeps `idle_sleep`, 20 ms, when the queue is empty: 8192
 // records ride out 8 s at 1 kHz, and a wake-up costs system calls), so the RT thread never waits
-// for it; a full queue drops records on the RT side (SpscQueue::dropped()).
+// for it; a full queue drops records on the RT side (SpscQueue::dropped()) in realtime, and
+// makes a lockstep loop wait for the writer (hil/loop/record_push.hpp).
 // stop() lets it empty the queue first and then flushes every sink. Not RT-safe (a normal
 // thread, files, allocation).
 #pragma once

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <optional>
 
+#include "hil/loop/record_push.hpp"
 #include "rt/alloc_counter.hpp"
 #include "rt/clock.hpp"
 #include "rt/deadline.hpp"
@@ -52,7 +53,7 @@ void ControllerLoop::send_and_push(bool have_record) noexcept {
     if (response > config_.period_ns) ++result_.overruns;
   }
   rec_.overruns = result_.overruns;
-  records_.try_push(rec_);  // full: dropped and counted by the queue
+  push_record(records_, rec_, config_.mode);  // hil/loop/record_push.hpp
   tap_.offer(rec_);         // the DDS writer's queue, idem
   tap_.status(loop_status());
   ++result_.records;

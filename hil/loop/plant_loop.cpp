@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "hil/loop/record_push.hpp"
 #include "rt/clock.hpp"
 
 namespace adrc::hil {
@@ -110,7 +111,7 @@ LoopStatus PlantLoop::loop_status() const noexcept {
 void PlantLoop::finish_step(double dt_s, std::int64_t tick_ns) noexcept {
   node_.step(dt_s, rec_);
   rec_.tick_ns = tick_ns;
-  records_.try_push(rec_);  // full: dropped and counted by the queue
+  push_record(records_, rec_, config_.mode);  // hil/loop/record_push.hpp
   tap_.offer(rec_);         // the DDS writer's queue, idem
   ++result_.records;
   ++result_.steps;

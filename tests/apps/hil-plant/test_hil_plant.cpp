@@ -133,11 +133,13 @@ TEST_F(HilPlant, WithoutAControllerItExitsThreeAfterTheStartTimeout) {
 
 TEST_F(HilPlant, LockstepWithTheControllerGoneExitsThreeNamingTheSample) {
   const test::ScratchDir dir("plant-lockstep-gone");
+  // (600 s of plant time: a lockstep run of the paper's 30 s can end before the bus log has
+  // seen 200 commands)
   ChildProcess plant(plant_argv(dir / "p", {"--mode", "lockstep", "--lockstep-timeout", "0.2",
-                                            "--lockstep-retries", "2"}),
+                                            "--lockstep-retries", "2", "--duration", "600"}),
                      (dir / "plant.out").string());
   test::BusLog bus(iface_, dir / "bus.log");
-  ChildProcess controller(controller_argv(dir / "c", {"--mode", "lockstep"}),
+  ChildProcess controller(controller_argv(dir / "c", {"--mode", "lockstep", "--duration", "600"}),
                           (dir / "controller.out").string());
   // Given a lockstep run going (200 samples answered),
   ASSERT_TRUE(bus.wait_for(

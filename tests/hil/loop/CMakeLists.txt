@@ -4,3 +4,9 @@ target_link_libraries(test_hil_loops_vcan PRIVATE hil_loop adrc_hil_test_support
                                                   adrc_can_test_support GTest::gtest_main)
 adrc_target_defaults(test_hil_loops_vcan)
 adrc_gtest(test_hil_loops_vcan LABELS vcan PROPERTIES RUN_SERIAL TRUE)
+
+# How the loops hand records to the log writer (no bus).
+add_executable(test_hil_record_push test_record_push.cpp)
+target_link_libraries(test_hil_record_push PRIVATE hil_loop GTest::gtest_main)
+adrc_target_defaults(test_hil_record_push)
+adrc_gtest(test_hil_record_push LABELS unit)
