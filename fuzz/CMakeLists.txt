@@ -22,6 +22,7 @@ get_property(_adrc_protocol_sources GLOBAL PROPERTY ADRC_CAN_PROTOCOL_SOURCES)
 add_library(can_protocol_fuzz STATIC ${_adrc_protocol_sources})
 target_include_directories(can_protocol_fuzz PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(can_protocol_fuzz PUBLIC -fsanitize=fuzzer-no-link)
+target_link_libraries(can_protocol_fuzz PUBLIC adrc_common)  # ConfigError, require_range
 adrc_target_defaults(can_protocol_fuzz)
 
 add_executable(fuzz_make_seeds make_seeds.cpp)
