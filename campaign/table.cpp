@@ -233,7 +233,9 @@ std::string summary_text(const Table& t, const Json& s) {
   out += line;
   (void)t;
   out += "worst case of each metric:\n";
-  for (const auto& [col, w] : s["worst"].items()) {
+  for (const auto& item : s["worst"].items()) {
+    const std::string& col = item.key();
+    const Json& w = item.value();
     const std::string value = w["value"].is_null() ? "NaN" : [&] {
       char b[32];
       std::snprintf(b, sizeof b, "%.4g", w["value"].get<double>());
