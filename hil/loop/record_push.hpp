@@ -14,14 +14,19 @@
 
 namespace adrc::hil {
 
+// Waits, in 200 us sleeps up to `pauses` of them, until the queue has room for one more item
+// (its consumer took some). For lockstep only: bounded sleeps, no allocation, no lock.
+template <class T>
+void wait_for_room(const rt::SpscQueue<T>& queue, int pauses) noexcept {
+  for (int i = 0; i < pauses && queue.size_approx() + 1 >= queue.capacity(); ++i) {
+    timespec pause{0, 200'000};
+    nanosleep(&pause, nullptr);
+  }
+}
+
 template <class R>
 void push_record(rt::SpscQueue<R>& queue, const R& record, RunMode mode) noexcept {
-  if (mode == RunMode::lockstep) {
-    for (int i = 0; i < 25'000 && queue.size_approx() + 1 >= queue.capacity(); ++i) {
-      timespec pause{0, 200'000};
-      nanosleep(&pause, nullptr);
-    }
-  }
+  if (mode == RunMode::lockstep) wait_for_room(queue, 25'000);  // 5 s
   queue.try_push(record);  // full: dropped and counted by the queue
 }
 

@@ -16,8 +16,8 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
-#include <ctime>
 
+#include "hil/loop/record_push.hpp"
 #include "rt/mailbox.hpp"
 #include "rt/spsc_queue.hpp"
 
@@ -99,10 +99,7 @@ class TelemetryTap {
  private:
   void wait_for_room() noexcept {
     if (bell_ != nullptr) bell_->ring();
-    for (int i = 0; i < 10'000 && queue_->size_approx() + 1 >= queue_->capacity(); ++i) {
-      timespec ts{0, 200'000};
-      nanosleep(&ts, nullptr);
-    }
+    hil::wait_for_room(*queue_, 10'000);  // 2 s (hil/loop/record_push.hpp)
   }
 
   rt::SpscQueue<R>* queue_ = nullptr;
