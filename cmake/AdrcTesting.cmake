@@ -11,6 +11,12 @@ function(adrc_gtest target)
   if(NOT ARG_LABELS)
     message(FATAL_ERROR "adrc_gtest(${target}): LABELS is required (unit, vcan, dds, process, ...)")
   endif()
+  # A sanitizer tree runs neither the vcan tests (they run in the main tree, in the sandbox) nor
+  # the nosan ones: it does not build or register them, which saves their compile and link.
+  if(ADRC_SANITIZE AND ("vcan" IN_LIST ARG_LABELS OR "nosan" IN_LIST ARG_LABELS))
+    set_target_properties(${target} PROPERTIES EXCLUDE_FROM_ALL TRUE)
+    return()
+  endif()
   gtest_discover_tests(${target} TEST_LIST ${target}_TESTS DISCOVERY_TIMEOUT 30
                        PROPERTIES ${ARG_PROPERTIES})
   string(REPLACE ";" "\\;" _labels "${ARG_LABELS}")
