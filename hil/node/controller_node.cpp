@@ -24,6 +24,16 @@ void copy_to(A& out, const V& v) noexcept {
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = v(static_cast<Eigen::Index>(i));
 }
 
+ImuCheckConfig imu_check_config(const ControllerNodeConfig& c) noexcept {
+  ImuCheckConfig k;
+  k.counter_bits = c.fd ? 32 : 8;
+  k.max_gap = c.max_counter_gap;
+  k.period_ns = period_ns_of(1.0 / c.controller.period_s);
+  k.slack_ns = c.counter_slack_ns;
+  k.lockstep = c.mode == RunMode::lockstep;
+  return k;
+}
+
 }  // namespace
 
 void ControllerNodeConfig::validate() const {
@@ -36,13 +46,15 @@ void ControllerNodeConfig::validate() const {
   require_range("ControllerNodeConfig", "node_status_rate_hz", node_status_rate_hz, 1.0, 1000.0,
                 "Hz");
   require_range("ControllerNodeConfig", "max_counter_gap", max_counter_gap, 1, 1'000'000);
+  require_range("ControllerNodeConfig", "counter_slack_ns", counter_slack_ns, 1'000,
+                10'000'000'000);
 }
 
 ControllerNode::ControllerNode(const ControllerNodeConfig& config, std::int64_t start_ns)
     : config_((config.validate(), config)),
       controller_(config_.controller),
       failsafe_(config_.failsafe, start_ns),
-      checker_(config_.fd ? 32 : 8, config_.max_counter_gap),
+      checker_(imu_check_config(config_)),
       dronecan_(config_.node_id),
       start_ns_(start_ns),
       arming_period_ns_(period_ns_of(config_.arming_status_rate_hz)),
@@ -90,7 +102,7 @@ FrameOutcome ControllerNode::on_sample(const bench::ImuSample& s, const RxTime& 
   ++counters_.samples;
   sample_ = s;
   time_ = time;
-  checked_ = checker_.check(s);
+  checked_ = checker_.check(s, time.rx_ns);
   const std::int64_t now = time.rx_ns;
   if (checked_.verdict == SampleVerdict::duplicate) {
     tx.append(last_command_.view());
@@ -128,6 +140,7 @@ FrameOutcome ControllerNode::on_sample(const bench::ImuSample& s, const RxTime& 
 
 bool ControllerNode::on_idle(std::int64_t now_ns, TxBatch& tx, ControllerRecord& rec) noexcept {
   if (!failsafe_.on_idle(now_ns)) return false;
+  checker_.restart_stream();
   append_zero_command(sample_.sample_counter, now_ns, tx);
   append_arming(now_ns, tx);
   time_ = RxTime{0, now_ns, now_ns};

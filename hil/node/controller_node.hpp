@@ -47,7 +47,10 @@ struct ControllerNodeConfig {
   FailsafeConfig failsafe;
   double arming_status_rate_hz = 10.0;   // (0, 1000]
   double node_status_rate_hz = 1.0;      // [1, 1000] (DroneCAN: at least 1 Hz)
-  std::uint32_t max_counter_gap = 1000;  // CAN FD: larger counter jumps are discontinuities
+  std::uint32_t max_counter_gap = 1000;  // larger counter steps are discontinuities [periods]
+  // Realtime: how far a counter step may stray from the time that passed between the kernel
+  // receive stamps (the senders' jitter) before it is a discontinuity, [1 us, 10 s].
+  std::int64_t counter_slack_ns = 20'000'000;
 
   // Validates this and the controller's parameters; throws std::invalid_argument.
   void validate() const;

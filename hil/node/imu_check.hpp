@@ -2,12 +2,20 @@
 // a unit quaternion, and the sample counter (8 bits on classic frames, 32 on CAN FD), which it
 // unwraps into a 64-bit sample index.
 //
-// Counter policy: the difference to the previous sample's counter, modulo 2^bits, is the step.
+// Content first: a sample flagged not valid, non-finite or not a unit quaternion is rejected and
+// moves nothing (neither the index nor the counter it is judged from): a stale or spoofed frame
+// must not steer the clock.
+//
+// Counter policy, for a sample with good content: the difference to the last accepted counter,
+// modulo 2^bits, is the step; it is judged against the time that passed between the two kernel
+// receive stamps (realtime: elapsed / IMU period, within a slack for the senders' jitter;
+// lockstep, where samples come as fast as the plant steps, the step must be 1).
 //   0                      duplicate: the same sample again (a lockstep re-send); not used twice
-//   1                      the next sample
-//   2 .. max_gap           samples were lost (step - 1 counted as lost), the index jumps
-//   beyond max_gap         (CAN FD only: the 8-bit step is always <= 255) a discontinuity, e.g. a
-//                          restarted plant: counted, the index moves on by one, not a sample to use
+//   1 .. (plausible)       the next sample; step - 1 samples were lost, the index moves by step
+//   implausible            a discontinuity (a replayed or spoofed frame, a restarted plant):
+//                          counted, not used, and the index does not move. If the next sample
+//                          follows it (step 1 from it), the stream really restarted: the checker
+//                          re-synchronises to it and the index moves by the time that passed.
 // Only samples that pass every check count as valid for the failsafe.
 //
 // Pure; every call noexcept, O(1), allocation free and RT-safe.
@@ -45,25 +53,55 @@ struct ImuCheckCounters {
   std::uint64_t duplicates = 0;
   std::uint64_t discontinuities = 0;
   std::uint64_t lost = 0;
+  std::uint64_t resyncs = 0;  // discontinuities after which the stream was followed
+};
+
+struct ImuCheckConfig {
+  unsigned counter_bits = 8;        // 8 (classic ImuRate/ImuAttitude) or 32 (ImuFd)
+  std::uint32_t max_gap = 1000;     // the largest counter step ever taken as lost samples, >= 1
+  std::int64_t period_ns = 0;       // the IMU period; 0: steps are not judged against time
+  std::int64_t slack_ns = 20'000'000;  // |step - elapsed / period| allowed, as time [ns]
+  bool lockstep = false;            // the step must be exactly 1 (time is not the plant's)
 };
 
 class ImuSampleChecker {
  public:
-  // counter_bits: 8 (classic ImuRate/ImuAttitude) or 32 (ImuFd). max_gap: the largest counter
-  // step taken as lost samples (CAN FD), >= 1.
-  explicit ImuSampleChecker(unsigned counter_bits = 8, std::uint32_t max_gap = 1000) noexcept;
+  explicit ImuSampleChecker(const ImuCheckConfig& config = {}) noexcept;
 
-  CheckedSample check(const can::bench::ImuSample& s) noexcept;
+  // One sample whose last frame the kernel stamped at rx_ns (CLOCK_MONOTONIC). RT-safe.
+  CheckedSample check(const can::bench::ImuSample& s, std::int64_t rx_ns) noexcept;
   // Forgets the previous counter: the next sample is index 0 again.
-  void reset() noexcept { have_last_ = false; }
+  void reset() noexcept {
+    have_last_ = false;
+    have_candidate_ = false;
+  }
+  // The stream stopped (the IMU silence tripped the failsafe): the next good sample starts a new
+  // one, whatever its counter; the index moves by the time that passed. RT-safe.
+  void restart_stream() noexcept {
+    counter_known_ = false;
+    have_candidate_ = false;
+  }
 
   const ImuCheckCounters& counters() const noexcept { return counters_; }
 
  private:
+  // The counter step as a number of periods, judged against the time that passed; 0 if it is
+  // not plausible.
+  std::uint64_t unwrapped_step(std::uint32_t step, std::int64_t elapsed_ns) const noexcept;
+  // Periods moved on a re-synchronisation: the counter step unwrapped nearest to the elapsed
+  // time if it is near it, else the elapsed time; at least 1.
+  std::uint64_t elapsed_steps(std::uint32_t step, std::int64_t elapsed_ns) const noexcept;
+  CheckedSample content_check(const can::bench::ImuSample& s) noexcept;
+
+  ImuCheckConfig config_;
   std::uint32_t mask_;
-  std::uint32_t max_gap_;
   bool have_last_ = false;
+  bool counter_known_ = true;
   std::uint32_t last_counter_ = 0;
+  std::int64_t last_rx_ns_ = 0;
+  bool have_candidate_ = false;  // the last discontinuity, to re-synchronise to
+  std::uint32_t candidate_counter_ = 0;
+  std::int64_t candidate_rx_ns_ = 0;
   std::uint64_t index_ = 0;
   ImuCheckCounters counters_;
 };

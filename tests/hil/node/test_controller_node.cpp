@@ -38,6 +38,71 @@ struct Harness {
   FrameOutcome last = FrameOutcome::none;
 };
 
+// Issue 12.1: a replayed stale pair (counter 1, one second after the run started) between two
+// real samples must not move the controller's clock: the counter step (here about 255) is judged
+// against the time that passed (no frame was missing) and counted as a discontinuity.
+TEST(ControllerNode, AReplayedStaleSampleIsADiscontinuityNotATimeJump) {
+  for (bool valid : {true, false}) {
+    ControllerNodeConfig cfg = test::controller_config();
+    cfg.counter_slack_ns = 3 * kMs;  // at 1 kHz: a step of 3 periods off the time is not a replay
+    Harness h(cfg);
+    std::uint64_t replays = 0;
+    for (std::uint32_t k = 0; k < 3000; ++k) {
+      h.sample(k & 0xFF, k * kMs);
+      ASSERT_EQ(h.rec.sample_index, k) << "valid " << valid << " k " << k;
+      ASSERT_EQ(h.rec.step_index, k);
+      if (k % 500 == 250) {
+        h.sample(1, k * kMs + kMs / 4, false, valid);  // the replay, a quarter period later
+        ++replays;
+        EXPECT_NE(h.rec.verdict, static_cast<std::uint8_t>(SampleVerdict::ok));
+        EXPECT_EQ(h.rec.sample_index, k) << "a replay moved the clock";
+      }
+    }
+    EXPECT_EQ(h.node.checker().counters().lost, 0u);
+    // A valid replay is a counted discontinuity; an invalid one is counted as not valid.
+    EXPECT_EQ(valid ? h.node.checker().counters().discontinuities
+                    : h.node.checker().counters().not_valid,
+              replays);
+    EXPECT_EQ(h.node.failsafe().counters().failsafes, 0u);
+  }
+}
+
+// Issue 12.1: one invalid pair after every real sample moves nothing (no lost samples).
+TEST(ControllerNode, AnInvalidSampleAfterEveryRealOneMovesNothing) {
+  ControllerNodeConfig cfg = test::controller_config();
+  cfg.failsafe.max_invalid_in_row = 3;
+  Harness h(cfg);
+  for (std::uint32_t k = 0; k < 1000; ++k) {
+    h.sample(k & 0xFF, k * kMs);
+    ASSERT_EQ(h.rec.sample_index, k);
+    h.sample(1, k * kMs + kMs / 2, false, /*valid=*/false);
+    ASSERT_EQ(h.rec.verdict, static_cast<std::uint8_t>(SampleVerdict::not_valid));
+  }
+  EXPECT_EQ(h.node.checker().counters().lost, 0u);
+  EXPECT_EQ(h.rec.step_index, 999u);
+}
+
+// Issue 12.1: real losses are still lost samples: a step of 5 after 5 periods is 4 lost, and a
+// plant that restarted (its counter from 0, time going on) is a discontinuity once, then the
+// clock follows the time that passed.
+TEST(ControllerNode, AStepThatMatchesTheTimeIsLostSamplesARestartResyncs) {
+  ControllerNodeConfig cfg = test::controller_config();
+  cfg.counter_slack_ns = 3 * kMs;
+  Harness h(cfg);
+  for (std::uint32_t k = 0; k < 100; ++k) h.sample(k, k * kMs);
+  h.sample(104, 104 * kMs);
+  EXPECT_EQ(h.rec.sample_index, 104u);
+  EXPECT_EQ(h.node.checker().counters().lost, 4u);
+  h.sample(200, 105 * kMs);  // the plant restarted with another counter
+  EXPECT_EQ(h.rec.verdict, static_cast<std::uint8_t>(SampleVerdict::discontinuity));
+  EXPECT_EQ(h.rec.sample_index, 104u);
+  h.sample(201, 106 * kMs);  // and goes on from there: the clock follows the elapsed time
+  EXPECT_EQ(h.rec.verdict, static_cast<std::uint8_t>(SampleVerdict::ok));
+  EXPECT_EQ(h.rec.sample_index, 106u);
+  EXPECT_EQ(h.node.checker().counters().discontinuities, 1u);
+  EXPECT_EQ(h.node.checker().counters().lost, 4u);
+}
+
 TEST(ControllerNode, FirstSampleArmsThenAnswersWithTheLawsTorque) {
   for (bool fd : {false, true}) {
     Harness h(test::controller_config(false, fd));
