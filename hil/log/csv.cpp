@@ -40,7 +40,14 @@ CsvTable CsvTable::parse(std::string text, const std::string& source) {
   bool header = true;
   while (pos < all.size()) {
     std::size_t eol = all.find('\n', pos);
-    if (eol == std::string_view::npos) eol = all.size();
+    if (eol == std::string_view::npos) {
+      // No newline: the writer was cut off inside this row (every row it writes ends with one).
+      if (!header) {
+        ++t.dropped_;
+        break;
+      }
+      eol = all.size();
+    }
     std::string_view line = all.substr(pos, eol - pos);
     pos = eol + 1;
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);

@@ -2,7 +2,8 @@
 // ("w_e_B.x[rad/s]", as sim/log_row), then one row per record. Doubles are written with
 // std::to_chars, 9 significant digits (%.9g, no locale), integers exactly, booleans as 0/1, so
 // the same record gives the same bytes. The reader takes the columns by name, so a log with
-// extra or reordered columns still reads. Not RT-safe (strings): the log threads and the tools
+// extra or reordered columns still reads, and leaves out (and counts) a last row cut before its
+// newline, so that the log of a killed process still reads. Not RT-safe (strings): the log threads and the tools
 // use it.
 #pragma once
 
@@ -141,8 +142,11 @@ class CsvTable {
   long column(const std::string& name) const noexcept;
   std::string_view cell(std::size_t row, std::size_t col) const;
   const std::string& source() const noexcept { return source_; }
+  // Rows left out: a last row without its newline (the writer was killed inside it).
+  std::size_t dropped_rows() const noexcept { return dropped_; }
 
  private:
+  std::size_t dropped_ = 0;
   std::string source_;
   std::string text_;
   std::vector<std::string> header_;

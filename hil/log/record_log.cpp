@@ -11,6 +11,7 @@ TextFile::TextFile(const std::string& path) : path_(path), file_(std::fopen(path
   if (file_ == nullptr) {
     throw std::runtime_error(path + ": cannot create: " + errno_text(errno));
   }
+  std::setvbuf(file_, nullptr, _IONBF, 0);  // whole rows per write(), nothing held back
 }
 
 TextFile::~TextFile() {

@@ -90,10 +90,10 @@ JoinedRun join_logs(const std::vector<ControllerRecord>& controller,
 
 RunFiles join_run_dir(const std::string& dir, const sim::ScenarioConfig& scenario, bool fd,
                       const nlohmann::ordered_json& extra) {
-  const std::vector<ControllerRecord> controller =
-      read_records<ControllerRecord>(CsvTable::read(dir + "/controller.csv"));
-  const std::vector<PlantRecord> plant =
-      read_records<PlantRecord>(CsvTable::read(dir + "/plant.csv"));
+  const CsvTable controller_csv = CsvTable::read(dir + "/controller.csv");
+  const CsvTable plant_csv = CsvTable::read(dir + "/plant.csv");
+  const std::vector<ControllerRecord> controller = read_records<ControllerRecord>(controller_csv);
+  const std::vector<PlantRecord> plant = read_records<PlantRecord>(plant_csv);
   JoinOptions options;
   options.counter_bits = fd ? 32 : 8;
   // Well below half the 8-bit counter's wrap time (it wraps no faster than 256 periods).
@@ -102,6 +102,8 @@ RunFiles join_run_dir(const std::string& dir, const sim::ScenarioConfig& scenari
          : static_cast<std::int64_t>(0.4 * 256 * scenario.control_period_s() * 1e9);
   RunFiles out;
   out.join = join_logs(controller, plant, scenario.controller.inertia_kg_m2.asDiagonal(), options);
+  out.join.controller_rows_dropped = controller_csv.dropped_rows();
+  out.join.plant_rows_dropped = plant_csv.dropped_rows();
   sim::MetricsAccumulator acc = sim::make_metrics(scenario);
   sim::CsvLogWriter log(dir + "/log.csv");
   for (const sim::LogRow& r : out.join.rows) {
@@ -117,6 +119,8 @@ RunFiles join_run_dir(const std::string& dir, const sim::ScenarioConfig& scenari
   h["samples_used"] = out.join.used_samples;
   h["samples_unmatched"] = out.join.unmatched;
   h["rows"] = out.join.rows.size();
+  h["controller_rows_dropped"] = out.join.controller_rows_dropped;
+  h["plant_rows_dropped"] = out.join.plant_rows_dropped;
   j["hil"] = h;
   std::ofstream f(dir + "/metrics.json", std::ios::binary | std::ios::trunc);
   f << j.dump(2) << "\n";

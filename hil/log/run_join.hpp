@@ -36,6 +36,8 @@ struct JoinedRun {
   std::uint64_t used_samples = 0;  // records the law ran on
   std::uint64_t unmatched = 0;     // ... with no plant step within the skew
   std::uint64_t plant_records = 0;
+  std::uint64_t controller_rows_dropped = 0;  // cut rows left out of the CSVs (a killed writer)
+  std::uint64_t plant_rows_dropped = 0;
 };
 
 JoinedRun join_logs(const std::vector<ControllerRecord>& controller,

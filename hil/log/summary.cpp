@@ -18,6 +18,42 @@ Json allocations_json(bool counted, std::uint64_t count, std::uint64_t after, st
   return j;
 }
 
+}  // namespace
+
+Json dronecan_rejections_json(const can::dronecan::RxCounters& c) {
+  Json j;
+  j["not_extended"] = c.not_extended;
+  j["fd_frame"] = c.fd_frame;
+  j["empty_frame"] = c.empty_frame;
+  j["not_addressed"] = c.not_addressed;
+  j["unaccepted_type"] = c.unaccepted_type;
+  j["anonymous_multi_frame"] = c.anonymous_multi_frame;
+  j["missed_start"] = c.missed_start;
+  j["wrong_toggle"] = c.wrong_toggle;
+  j["unexpected_transfer_id"] = c.unexpected_transfer_id;
+  j["short_first_frame"] = c.short_first_frame;
+  j["payload_overflow"] = c.payload_overflow;
+  j["bad_crc"] = c.bad_crc;
+  j["sessions_full"] = c.sessions_full;
+  j["incomplete"] = c.incomplete;
+  j["timeout"] = c.timeout;
+  return j;
+}
+
+Json bench_rejections_json(const can::bench::BenchCounters& c) {
+  Json j;
+  j["unknown_id"] = c.unknown_id;
+  j["wrong_length"] = c.wrong_length;
+  j["wrong_format"] = c.wrong_format;
+  j["reserved_bits"] = c.reserved_bits;
+  j["non_finite"] = c.non_finite;
+  j["out_of_range"] = c.out_of_range;
+  j["invalid_quaternion"] = c.invalid_quaternion;
+  return j;
+}
+
+namespace {
+
 Json bus_json(const CanBus& bus, const RxDispatcher& rx, const DronecanSender& tx) {
   Json j;
   j["sent"] = bus.tx_counters().sent;
@@ -34,6 +70,8 @@ Json bus_json(const CanBus& bus, const RxDispatcher& rx, const DronecanSender& t
   j["bench_rejected"] = rx.bench_counters().rejected();
   j["dronecan_rejected"] = rx.dronecan_counters().rejected_frames();
   j["dronecan_incomplete"] = rx.dronecan_counters().incomplete;
+  j["bench_rejections"] = bench_rejections_json(rx.bench_counters());
+  j["dronecan_rejections"] = dronecan_rejections_json(rx.dronecan_counters());
   j["dronecan_sent_transfers"] = tx.counters().transfers;
   j["dronecan_encode_errors"] = tx.counters().encode_errors;
   return j;
@@ -59,6 +97,15 @@ RunInfo run_info(std::string program, std::string scenario, std::string source, 
   r.actuation = std::move(actuation);
   r.rate_hz = rate_hz;
   return r;
+}
+
+Json log_health_json(const LogHealth& h) {
+  Json j;
+  j["failed"] = h.failed;
+  j["error"] = h.error;
+  j["rows_written"] = h.rows_written;
+  j["rows_lost"] = h.rows_lost;
+  return j;
 }
 
 Json latency_json(const rt::LatencySummary& s) {
@@ -127,6 +174,9 @@ Json controller_summary(const RunInfo& info, const rt::RtSetupReport& report,
   n["node_status_sent"] = c.node_status_sent;
   n["records"] = c.records;
   n["records_dropped"] = records_dropped;
+  n["id_conflicts"] = c.id_conflicts;
+  n["foreign_commands"] = c.foreign_commands;
+  n["conflict_before_arming"] = node.conflict_before_arming();
   j["node"] = n;
   const ImuCheckCounters& k = node.checker().counters();
   Json imu;
@@ -138,6 +188,7 @@ Json controller_summary(const RunInfo& info, const rt::RtSetupReport& report,
   imu["duplicates"] = k.duplicates;
   imu["discontinuities"] = k.discontinuities;
   imu["lost"] = k.lost;
+  imu["resyncs"] = k.resyncs;
   imu["unpaired_halves"] = node.pairer().counters().unpaired;
   j["imu"] = imu;
   const Failsafe& f = node.failsafe();
@@ -228,7 +279,8 @@ std::string controller_line(const RunInfo& info, const ControllerNode& node,
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "%s: %s after %.1f s: %llu samples, %llu law steps, failsafes %llu (re-arms %llu), "
-                "lost samples %llu, RT allocations after warm-up %s%llu, wake-up p50 %s max %s, "
+                "lost samples %llu, discontinuities %llu, node ID conflicts %llu, RT allocations "
+                "after warm-up %s%llu, wake-up p50 %s max %s, "
                 "response p50 %s max %s",
                 info.program.c_str(), info.ended_by.c_str(), info.wall_time_s,
                 static_cast<unsigned long long>(node.counters().samples),
@@ -236,6 +288,9 @@ std::string controller_line(const RunInfo& info, const ControllerNode& node,
                 static_cast<unsigned long long>(node.failsafe().counters().failsafes),
                 static_cast<unsigned long long>(node.failsafe().counters().rearms),
                 static_cast<unsigned long long>(node.checker().counters().lost),
+                static_cast<unsigned long long>(node.checker().counters().discontinuities),
+                static_cast<unsigned long long>(node.counters().id_conflicts +
+                                                node.counters().foreign_commands),
                 loop.allocations_counted ? "" : "(not counted) ",
                 static_cast<unsigned long long>(loop.allocations), ms(w.p50_ns).c_str(),
                 ms(w.max_ns).c_str(), ms(r.p50_ns).c_str(), ms(r.max_ns).c_str());

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "hil/log/record_log.hpp"
 #include "hil/loop/controller_loop.hpp"
 #include "hil/loop/plant_loop.hpp"
 #include "hil/node/controller_node.hpp"
@@ -35,6 +36,14 @@ struct RunInfo {
 
 RunInfo run_info(std::string program, std::string scenario, std::string source, RunMode mode,
                  std::string iface, bool fd, std::string actuation, double rate_hz);
+
+// Every rejection of the decoders by kind (can/dronecan/reassembler.hpp, can/bench_frames.hpp),
+// in the summaries' "bus" part next to their totals.
+Json dronecan_rejections_json(const can::dronecan::RxCounters& counters);
+Json bench_rejections_json(const can::bench::BenchCounters& counters);
+
+// The log's part of a summary: whether writing the CSV failed, why, and what it lost.
+Json log_health_json(const LogHealth& health);
 
 Json latency_json(const rt::LatencySummary& s);
 Json rt_json(const rt::RtSetupReport& report);

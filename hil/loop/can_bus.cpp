@@ -2,6 +2,7 @@
 
 #include <ctime>
 #include <utility>
+#include <variant>
 
 #include "rt/clock.hpp"
 
@@ -24,9 +25,16 @@ can::Options bus_options(BusRole role, bool fd) {
   o.receive_own = false;
   const auto bench_id = [](std::uint32_t id) { return can::Filter::exact(id, false); };
   if (role == BusRole::controller) {
-    o.filters = {bench_id(bench::kImuRateId), bench_id(bench::kImuAttitudeId),
-                 bench_id(bench::kImuFdId), dronecan_message_filter(dc::EscStatus::kDataTypeId),
-                 dronecan_message_filter(dc::NodeStatus::kDataTypeId)};
+    // The commands too: ours never come back to this socket, so any is another controller's.
+    o.filters = {bench_id(bench::kImuRateId),
+                 bench_id(bench::kImuAttitudeId),
+                 bench_id(bench::kImuFdId),
+                 dronecan_message_filter(dc::EscStatus::kDataTypeId),
+                 dronecan_message_filter(dc::NodeStatus::kDataTypeId),
+                 bench_id(bench::kTorqueCommandId),
+                 bench_id(bench::kTorqueCommandFdId),
+                 dronecan_message_filter(dc::RawCommand::kDataTypeId),
+                 dronecan_message_filter(dc::ArmingStatus::kDataTypeId)};
   } else {
     o.filters = {bench_id(bench::kTorqueCommandId), bench_id(bench::kTorqueCommandFdId),
                  dronecan_message_filter(dc::RawCommand::kDataTypeId),
@@ -40,6 +48,35 @@ can::Options bus_options(BusRole role, bool fd) {
 
 CanBus CanBus::open(const std::string& iface, BusRole role, bool fd) {
   return CanBus(can::Socket::open(iface, bus_options(role, fd)));
+}
+
+BusListen listen_bus(CanBus& bus, std::int64_t listen_ns, std::uint8_t own_id) {
+  BusListen out;
+  RxDispatcher rx;
+  can::Frame f;
+  RxTime t;
+  const std::int64_t end = rt::monotonic_now_ns() + listen_ns;
+  for (std::int64_t now = rt::monotonic_now_ns(); now < end; now = rt::monotonic_now_ns()) {
+    if (bus.receive(f, end - now, t) != can::RecvStatus::frame) continue;
+    const RxEvent ev = rx.dispatch(f, static_cast<std::uint64_t>(t.rx_ns / 1000));
+    if (ev.kind == RxEvent::Kind::bench) {
+      if (std::holds_alternative<bench::ImuRate>(ev.bench) ||
+          std::holds_alternative<bench::ImuAttitude>(ev.bench) ||
+          std::holds_alternative<bench::ImuFd>(ev.bench)) {
+        ++out.imu_frames;
+      } else {
+        ++out.commands;
+      }
+    } else if (ev.kind == RxEvent::Kind::dronecan) {
+      if (ev.source_node == own_id) ++out.own_id_transfers;
+      if (std::holds_alternative<dc::RawCommand>(ev.dronecan) ||
+          std::holds_alternative<dc::ArmingStatus>(ev.dronecan)) {
+        ++out.commands;
+        out.command_source = ev.source_node;
+      }
+    }
+  }
+  return out;
 }
 
 std::int64_t realtime_minus_monotonic_ns() noexcept {

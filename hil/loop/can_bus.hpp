@@ -3,7 +3,8 @@
 // CLOCK_MONOTONIC, and sending of a whole TxBatch with every drop counted (never retried).
 //
 //   controller receives  bench IMU (ImuRate 0x080, ImuAttitude 0x081, ImuFd 0x088),
-//                        uavcan.equipment.esc.Status, uavcan.protocol.NodeStatus
+//                        uavcan.equipment.esc.Status, uavcan.protocol.NodeStatus, and the
+//                        commands (only another controller's reach it: a second bench)
 //   plant receives       bench commands (TorqueCommand 0x0C0, TorqueCommandFd 0x0C8),
 //                        esc.RawCommand, safety.ArmingStatus, NodeStatus
 //
@@ -62,6 +63,18 @@ class CanBus {
   BusTxCounters tx_;
   BusRxCounters rx_;
 };
+
+// What a short listen on a bus heard of other nodes (issue 12.2): before a node starts, frames that
+// say another bench runs there.
+struct BusListen {
+  std::uint64_t imu_frames = 0;        // bench IMU frames: a plant is running
+  std::uint64_t commands = 0;          // TorqueCommand(Fd), RawCommand, ArmingStatus: a controller
+  std::uint64_t own_id_transfers = 0;  // DroneCAN transfers from `own_id`
+  std::uint8_t command_source = 0;     // a DroneCAN command's source node (0: bench frame)
+};
+// Receives on `bus` (a controller-role socket sees all of these) for listen_ns. Not RT-safe
+// (before the loop starts).
+BusListen listen_bus(CanBus& bus, std::int64_t listen_ns, std::uint8_t own_id);
 
 // CLOCK_REALTIME minus CLOCK_MONOTONIC now [ns], to convert kernel time stamps. RT-safe.
 std::int64_t realtime_minus_monotonic_ns() noexcept;

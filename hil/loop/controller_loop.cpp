@@ -59,7 +59,7 @@ void ControllerLoop::send_and_push(bool have_record) noexcept {
 void ControllerLoop::run(const rt::StopFlag& stop) noexcept {
   std::optional<rt::AllocationCounter> allocations;
   timer_.start(rt::monotonic_now_ns());
-  while (!stop.stop_requested()) {
+  while (!stop.stop_requested() && !node_.conflict_before_arming()) {
     const std::int64_t now = rt::monotonic_now_ns();
     std::int64_t until = std::min(node_.next_housekeeping_ns(), now + config_.max_wait_ns);
     if (config_.mode == RunMode::realtime) until = std::min(until, timer_.deadline().time_ns());

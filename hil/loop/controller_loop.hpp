@@ -6,7 +6,8 @@
 // any due ArmingStatus / NodeStatus), stamps the record with the send time and pushes it into the
 // SPSC queue (and, with DDS, every N-th into the DDS writer's own queue:
 // hil/loop/telemetry_tap.hpp). On a stop request it sends the node's stop frames (zero command,
-// ArmingStatus 0, NodeStatus OFFLINE) and returns.
+// ArmingStatus 0, NodeStatus OFFLINE) and returns; so it does when the node heard another node
+// with its ID before it first armed (ControllerNode::conflict_before_arming()).
 //
 // After `warmup_samples` samples it counts the thread's heap allocations (rt::AllocationCounter,
 // needs the rt_alloc_counter library linked into the program) until it returns: result().

@@ -69,9 +69,23 @@ FrameOutcome ControllerNode::on_frame(const can::Frame& frame, const RxTime& tim
   if (ev.kind == RxEvent::Kind::dronecan) {
     if (std::holds_alternative<dc::EscStatus>(ev.dronecan)) ++counters_.esc_status;
     if (std::holds_alternative<dc::NodeStatus>(ev.dronecan)) ++counters_.node_status;
+    if (ev.source_node == config_.node_id) {
+      ++counters_.id_conflicts;
+      note_conflict();
+    } else if (std::holds_alternative<dc::RawCommand>(ev.dronecan) ||
+               std::holds_alternative<dc::ArmingStatus>(ev.dronecan)) {
+      ++counters_.foreign_commands;
+      note_conflict();
+    }
     return FrameOutcome::none;
   }
   if (ev.kind != RxEvent::Kind::bench) return FrameOutcome::none;
+  if (std::holds_alternative<bench::TorqueCommand>(ev.bench) ||
+      std::holds_alternative<bench::TorqueCommandFd>(ev.bench)) {
+    ++counters_.foreign_commands;
+    note_conflict();
+    return FrameOutcome::none;
+  }
   std::optional<bench::ImuSample> sample;
   if (const auto* fd = std::get_if<bench::ImuFd>(&ev.bench)) {
     if (!config_.fd) {
@@ -110,8 +124,9 @@ FrameOutcome ControllerNode::on_sample(const bench::ImuSample& s, const RxTime& 
     fill_record(ControllerEvent::duplicate, rec);
     return FrameOutcome::duplicate;
   }
-  const SampleDecision d = failsafe_.on_sample(checked_.usable(), now);
+  const SampleDecision d = failsafe_.on_sample(checked_.usable() && !conflict_before_arming_, now);
   const bool armed = failsafe_.armed();
+  ever_armed_ = ever_armed_ || armed;
   if (armed != armed_sent_) append_arming(now, tx);  // a change: ArmingStatus before the command
   if (d.run_controller) {
     if (d.reset_controller) {
@@ -175,6 +190,10 @@ void ControllerNode::stop(std::int64_t now_ns, TxBatch& tx, ControllerRecord& re
   time_ = RxTime{0, now_ns, now_ns};
   checked_ = CheckedSample{};
   fill_record(ControllerEvent::stop, rec);
+}
+
+void ControllerNode::note_conflict() noexcept {
+  if (!ever_armed_) conflict_before_arming_ = true;
 }
 
 void ControllerNode::read_reference_input() noexcept {

@@ -18,6 +18,10 @@
 // from the failsafe, hil/node/failsafe.hpp; vendor code = arm state | reason << 8). While not armed
 // and the IMU is silent, a zero command goes out with each ArmingStatus (not in lockstep).
 //
+// Another node with this node's ID (a DroneCAN transfer from it) or another controller (a command
+// frame: this node's own never come back to its socket) is counted; before the node first armed
+// it also stops the node from arming (conflict_before_arming()).
+//
 // Construction validates (throws std::invalid_argument). Every other call is noexcept, allocation
 // free and RT-safe.
 #pragma once
@@ -77,6 +81,10 @@ struct ControllerNodeCounters {
   std::uint64_t records = 0;
   std::uint64_t references_accepted = 0;  // new values from the reference mailbox
   std::uint64_t references_rejected = 0;  // ... that the reference generator refused
+  // Another node where only this one should be (issue 12.2): a DroneCAN transfer from this node's
+  // own ID, or a command (TorqueCommand(Fd), RawCommand, ArmingStatus) this node did not send.
+  std::uint64_t id_conflicts = 0;
+  std::uint64_t foreign_commands = 0;
 };
 
 class ControllerNode {
@@ -115,8 +123,12 @@ class ControllerNode {
   const control::AttitudeController& controller() const noexcept { return controller_; }
   const ControllerNodeCounters& counters() const noexcept { return counters_; }
   const ControllerNodeConfig& config() const noexcept { return config_; }
+  // Another node with this ID, or another controller, was heard before this one first armed: the
+  // node does not arm, and the loop ends with an error. RT-safe.
+  bool conflict_before_arming() const noexcept { return conflict_before_arming_; }
 
  private:
+  void note_conflict() noexcept;
   FrameOutcome on_sample(const can::bench::ImuSample& s, const RxTime& time, TxBatch& tx,
                          ControllerRecord& rec) noexcept;
   void append_command(std::uint32_t counter, std::int64_t now_ns, TxBatch& tx) noexcept;
@@ -144,7 +156,9 @@ class ControllerNode {
   std::int64_t node_status_period_ns_;
   std::int64_t next_arming_ns_;
   std::int64_t next_node_status_ns_;
-  bool armed_sent_ = false;      // the armed state the bus was last told
+  bool armed_sent_ = false;  // the armed state the bus was last told
+  bool ever_armed_ = false;
+  bool conflict_before_arming_ = false;
   std::uint64_t arm_index_ = 0;  // sample index the controller (re-)armed on
   // The last answer, for duplicates and held commands.
   TxBatch last_command_;

@@ -51,8 +51,7 @@ std::uint64_t ImuSampleChecker::unwrapped_step(std::uint32_t step,
 std::uint64_t ImuSampleChecker::elapsed_steps(std::uint32_t step,
                                               std::int64_t elapsed_ns) const noexcept {
   if (config_.lockstep || config_.period_ns <= 0) return 1;
-  const double expected =
-      static_cast<double>(elapsed_ns) / static_cast<double>(config_.period_ns);
+  const double expected = static_cast<double>(elapsed_ns) / static_cast<double>(config_.period_ns);
   // The counter's own step if it is near the time (jitter beyond the slack), else the time.
   const double modulus = static_cast<double>(mask_) + 1.0;
   double unwrapped = step + modulus * std::round((expected - step) / modulus);

@@ -57,11 +57,11 @@ struct ImuCheckCounters {
 };
 
 struct ImuCheckConfig {
-  unsigned counter_bits = 8;        // 8 (classic ImuRate/ImuAttitude) or 32 (ImuFd)
-  std::uint32_t max_gap = 1000;     // the largest counter step ever taken as lost samples, >= 1
-  std::int64_t period_ns = 0;       // the IMU period; 0: steps are not judged against time
+  unsigned counter_bits = 8;           // 8 (classic ImuRate/ImuAttitude) or 32 (ImuFd)
+  std::uint32_t max_gap = 1000;        // the largest counter step ever taken as lost samples, >= 1
+  std::int64_t period_ns = 0;          // the IMU period; 0: steps are not judged against time
   std::int64_t slack_ns = 20'000'000;  // |step - elapsed / period| allowed, as time [ns]
-  bool lockstep = false;            // the step must be exactly 1 (time is not the plant's)
+  bool lockstep = false;               // the step must be exactly 1 (time is not the plant's)
 };
 
 class ImuSampleChecker {

@@ -8,8 +8,10 @@
 #include <optional>
 #include <stdexcept>
 #include <type_traits>
+#include <variant>
 
 #include "hil/log/run_join.hpp"
+#include "hil/loop/can_bus.hpp"
 #include "hil/process/child_process.hpp"
 #include "hil/process/options.hpp"
 #include "hil/process/program.hpp"
@@ -68,9 +70,37 @@ int stop(ChildProcess& p, std::chrono::milliseconds grace) {
   return p.wait_for(std::chrono::seconds(5)).value_or(137);
 }
 
-void report_failure(std::FILE* err, const char* who, int code, const std::string& log) {
+// Why a file of the run is not there: the folder went away, or only the file.
+std::string missing_reason(const std::string& dir, const std::string& file) {
+  return std::filesystem::is_directory(dir)
+             ? file + " is missing"
+             : "the run folder " + dir + " was removed during the run";
+}
+
+void report_failure(std::FILE* err, const char* who, int code, const std::string& log,
+                    const std::string& dir) {
+  if (!std::filesystem::exists(log)) {
+    std::fprintf(err, "hil-run: %s exited with status %d; its output is lost: %s\n", who, code,
+                 missing_reason(dir, log).c_str());
+    return;
+  }
   std::fprintf(err, "hil-run: %s exited with status %d; last lines of %s:\n%s", who, code,
                log.c_str(), tail_lines(log, 8).c_str());
+}
+
+// What a short listen on the bus heard of another bench: a description, or "" if nothing. A bus
+// that cannot be opened is left to the programs to report.
+std::string bench_on_bus(const std::string& iface, bool fd, std::chrono::milliseconds listen) {
+  std::optional<CanBus> bus;
+  try {
+    bus.emplace(CanBus::open(iface, BusRole::controller, fd));
+  } catch (const std::exception&) {
+    return "";
+  }
+  const BusListen l = listen_bus(*bus, std::chrono::nanoseconds(listen).count(), 0);
+  if (l.imu_frames > 0) return "IMU frames (another hil-plant)";
+  if (l.commands > 0) return "commands (another controller)";
+  return "";
 }
 
 }  // namespace
@@ -88,6 +118,14 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
   const double timeout_s = c.timeout_s > 0.0             ? c.timeout_s
                            : c.mode == RunMode::lockstep ? 60.0 + 20.0 * scenario.duration_s
                                                          : 60.0 + scenario.duration_s;
+  if (const std::string other = bench_on_bus(c.iface, c.fd, std::chrono::milliseconds(300));
+      !other.empty()) {
+    std::fprintf(err,
+                 "hil-run: error: %s already carries a bench: %s heard in 0.3 s; stop it or use "
+                 "another --can\n",
+                 c.iface.c_str(), other.c_str());
+    return 1;
+  }
   rt::StopSignals signals;  // the children get a clean mask (ChildProcess)
   const std::vector<std::string> args = common_args(c);
   const std::string plant_log = c.out_dir + "/plant.log";
@@ -148,16 +186,19 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
     status = 1;
   }
   if (plant_code != 0) {
-    report_failure(err, "hil-plant", plant_code, plant_log);
+    report_failure(err, "hil-plant", plant_code, plant_log, c.out_dir);
     status = 1;
   }
   if (controller_code != 0) {
-    report_failure(err, "hil-controller", controller_code, controller_log);
+    report_failure(err, "hil-controller", controller_code, controller_log, c.out_dir);
     status = 1;
   }
   if (!std::filesystem::exists(c.out_dir + "/controller.csv") ||
       !std::filesystem::exists(c.out_dir + "/plant.csv")) {
-    std::fprintf(err, "hil-run: no logs to join in %s\n", c.out_dir.c_str());
+    const std::string missing = std::filesystem::exists(c.out_dir + "/controller.csv")
+                                    ? c.out_dir + "/plant.csv"
+                                    : c.out_dir + "/controller.csv";
+    std::fprintf(err, "hil-run: no logs to join: %s\n", missing_reason(c.out_dir, missing).c_str());
     return status != 0 ? status : 1;
   }
   try {
@@ -168,6 +209,13 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
     extra["plant_exit"] = plant_code;
     extra["controller_exit"] = controller_code;
     const RunFiles r = join_run_dir(c.out_dir, scenario, c.fd, extra);
+    if (r.join.controller_rows_dropped + r.join.plant_rows_dropped > 0) {
+      std::fprintf(err,
+                   "hil-run: the join left out rows cut by a killed process: controller.csv %llu, "
+                   "plant.csv %llu\n",
+                   static_cast<unsigned long long>(r.join.controller_rows_dropped),
+                   static_cast<unsigned long long>(r.join.plant_rows_dropped));
+    }
     if (!c.quiet) {
       std::fprintf(out, "%s%s", tail_lines(plant_log, 1).c_str(),
                    tail_lines(controller_log, 1).c_str());

@@ -18,6 +18,8 @@ namespace adrc::hil {
 namespace {
 
 constexpr std::size_t kCsvQueueRecords = 8192;
+// The controller's listen before it starts (issue 12.2): several ArmingStatus periods (10 Hz).
+constexpr std::int64_t kListenBeforeStart_ns = 350'000'000;
 
 std::int64_t to_ns(double seconds) {
   return static_cast<std::int64_t>(std::llround(seconds * 1e9));
@@ -31,14 +33,29 @@ NodeOptions with_process(NodeOptions node, const ProcessOptions& p) {
   return node;
 }
 
-// Writes DIR/NAME-summary.json with the DDS part and prints the one line.
+// Writes DIR/NAME-summary.json with the DDS and log parts (on stderr if it cannot be written)
+// and prints the one line. False if the log or the summary could not be written.
 template <class R>
-void finish(const ProcessOptions& p, const char* name, Json summary, std::string line,
-            const DdsNode<R>* dds) {
+bool finish(const ProcessOptions& p, const char* name, Json summary, std::string line,
+            const DdsNode<R>* dds, const LogHealth& log) {
   summary["dds"] = dds_summary(dds);
-  write_json(p.log_dir + "/" + name + "-summary.json", summary);
+  summary["log"] = log_health_json(log);
+  const std::string path = p.log_dir + "/" + name + "-summary.json";
+  bool ok = !log.failed;
+  try {
+    write_json(path, summary);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hil-%s: error: %s; the summary follows here instead:\n%s\n", name,
+                 e.what(), summary.dump(2).c_str());
+    ok = false;
+  }
   if (dds != nullptr) line += dds_line(*dds);
   std::fprintf(stderr, "%s\n", line.c_str());
+  if (log.failed) {
+    std::fprintf(stderr, "hil-%s: error: the log failed: %s (%llu records not written)\n", name,
+                 log.error.c_str(), static_cast<unsigned long long>(log.rows_lost));
+  }
+  return ok;
 }
 
 ExitStatus plant_exit_status(const PlantProgramOptions& o, const PlantNodeConfig& cfg,
@@ -169,6 +186,19 @@ ExitStatus run_controller(const ControllerProgramOptions& o, const sim::Scenario
       start_dds_node<ControllerRecord>(p.dds, loop_cfg.period_ns, p.mode, &reference,
                                        to_command(cfg.controller.reference), hooks.dds_writer);
   CanBus bus = CanBus::open(p.iface, BusRole::controller, p.fd);
+  // Before arming: is another node with this ID, or another controller, already there?
+  const BusListen heard = listen_bus(bus, kListenBeforeStart_ns, cfg.node_id);
+  if (heard.own_id_transfers + heard.commands > 0) {
+    std::fprintf(stderr,
+                 "hil-controller: error: %s already has %s (%llu transfers from node ID %d, %llu "
+                 "commands heard in %.1f s); not started: stop the other bench or choose "
+                 "--node-id\n",
+                 p.iface.c_str(),
+                 heard.own_id_transfers > 0 ? "a node with this node ID" : "another controller",
+                 static_cast<unsigned long long>(heard.own_id_transfers), cfg.node_id,
+                 static_cast<unsigned long long>(heard.commands), kListenBeforeStart_ns * 1e-9);
+    return ExitStatus::failure;
+  }
   CsvSink<ControllerRecord> csv(p.log_dir + "/controller.csv");
   rt::SpscQueue<ControllerRecord> queue(kCsvQueueRecords);
   RecordDrain<ControllerRecord> drain(queue, {&csv});
@@ -188,10 +218,21 @@ ExitStatus run_controller(const ControllerProgramOptions& o, const sim::Scenario
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   drain.stop();
   if (dds) dds->stop();
-  finish(p, "controller",
-         controller_summary(info, thread.report(), node, loop.result(), bus, queue.dropped()),
-         controller_line(info, node, loop.result()), dds.get());
-  return ExitStatus::ok;
+  const bool logged =
+      finish(p, "controller",
+             controller_summary(info, thread.report(), node, loop.result(), bus, queue.dropped()),
+             controller_line(info, node, loop.result()), dds.get(), drain.health());
+  if (node.conflict_before_arming()) {
+    std::fprintf(stderr,
+                 "hil-controller: error: another node uses node ID %d on %s, or another controller "
+                 "commands there (%llu transfers from ID %d, %llu commands not sent by this "
+                 "node): not armed; stop the other bench or choose --node-id\n",
+                 cfg.node_id, p.iface.c_str(),
+                 static_cast<unsigned long long>(node.counters().id_conflicts), cfg.node_id,
+                 static_cast<unsigned long long>(node.counters().foreign_commands));
+    return ExitStatus::failure;
+  }
+  return logged ? ExitStatus::ok : ExitStatus::failure;
 }
 
 ExitStatus run_plant(const PlantProgramOptions& o, const sim::ScenarioConfig& scenario,
@@ -226,9 +267,11 @@ ExitStatus run_plant(const PlantProgramOptions& o, const sim::ScenarioConfig& sc
   if (info.ended_by == "finished") info.ended_by = to_string(r.status);
   drain.stop();
   if (dds) dds->stop();
-  finish(p, "plant", plant_summary(info, thread.report(), node, r, bus, queue.dropped()),
-         plant_line(info, node, r), dds.get());
-  return plant_exit_status(o, cfg, r);
+  const bool logged =
+      finish(p, "plant", plant_summary(info, thread.report(), node, r, bus, queue.dropped()),
+             plant_line(info, node, r), dds.get(), drain.health());
+  const ExitStatus status = plant_exit_status(o, cfg, r);
+  return logged || status != ExitStatus::ok ? status : ExitStatus::failure;
 }
 
 int controller_main(int argc, char** argv, const ProgramHooks& hooks) {

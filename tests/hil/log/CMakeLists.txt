@@ -1,5 +1,5 @@
 # The logs (hil/log): CSV round trip of random records; the log thread across threads.
-add_executable(test_hil_log test_csv.cpp)
+add_executable(test_hil_log test_csv.cpp test_summary.cpp)
 target_link_libraries(test_hil_log PRIVATE hil_log GTest::gtest_main)
 adrc_target_defaults(test_hil_log)
 adrc_gtest(test_hil_log LABELS unit)

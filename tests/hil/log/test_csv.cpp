@@ -1,5 +1,5 @@
-// CSV of the records (hil/log/csv.hpp): the header names every column with its unit, a row reads back
-// to the same record (9 significant digits for doubles, integers exact), columns are taken by
+// CSV of the records (hil/log/csv.hpp): the header names every column with its unit, a row reads
+// back to the same record (9 significant digits for doubles, integers exact), columns are taken by
 // name, and malformed logs are rejected naming the file, row and column.
 #include <gtest/gtest.h>
 
@@ -153,6 +153,27 @@ TEST(Csv, RejectsMissingColumnsWrongCellCountsAndNonNumbers) {
   }
   EXPECT_THROW(CsvTable::parse("", "d.csv"), std::runtime_error);
   EXPECT_THROW(CsvTable::read("/nonexistent/e.csv"), std::runtime_error);
+}
+
+// Issue 12.6: a log cut mid-row (a killed writer) still reads: the whole rows are taken, the
+// cut one is dropped and counted.
+TEST(Csv, ALogCutMidRowGivesItsWholeRowsAndCountsTheCutOne) {
+  std::string text = csv_header<PlantRecord>();
+  PlantRecord r{};
+  for (std::uint64_t k = 0; k < 5; ++k) {
+    r.step = k;
+    append_csv_row(r, text);
+  }
+  std::string cut;
+  r.step = 5;
+  append_csv_row(r, cut);
+  text += cut.substr(0, cut.size() / 2);  // no newline: the writer died here
+  const CsvTable t = CsvTable::parse(text, "cut.csv");
+  EXPECT_EQ(t.rows(), 5u);
+  EXPECT_EQ(t.dropped_rows(), 1u);
+  const auto out = read_records<PlantRecord>(t);
+  ASSERT_EQ(out.size(), 5u);
+  EXPECT_EQ(out.back().step, 4u);
 }
 
 }  // namespace

@@ -60,9 +60,9 @@ TEST(ControllerNode, AReplayedStaleSampleIsADiscontinuityNotATimeJump) {
     }
     EXPECT_EQ(h.node.checker().counters().lost, 0u);
     // A valid replay is a counted discontinuity; an invalid one is counted as not valid.
-    EXPECT_EQ(valid ? h.node.checker().counters().discontinuities
-                    : h.node.checker().counters().not_valid,
-              replays);
+    EXPECT_EQ(
+        valid ? h.node.checker().counters().discontinuities : h.node.checker().counters().not_valid,
+        replays);
     EXPECT_EQ(h.node.failsafe().counters().failsafes, 0u);
   }
 }

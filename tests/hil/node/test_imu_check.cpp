@@ -37,7 +37,8 @@ TEST(ImuCheck, UnwrapsEightBitCountersWithRandomGaps) {
       if (i > 0) lost += step - 1;
       const std::uint32_t wire =
           bits == 8 ? static_cast<std::uint8_t>(truth) : static_cast<std::uint32_t>(truth);
-      const CheckedSample r = c.check(sample(wire), static_cast<std::int64_t>(truth - first) * kPeriod);
+      const CheckedSample r =
+          c.check(sample(wire), static_cast<std::int64_t>(truth - first) * kPeriod);
       ASSERT_EQ(r.verdict, SampleVerdict::ok) << bits << " " << i;
       ASSERT_EQ(r.index, truth - first) << bits << " " << i;
       ASSERT_EQ(r.lost, i == 0 ? 0 : step - 1);
@@ -64,7 +65,7 @@ TEST(ImuCheck, FdCounterJumpBeyondMaxGapIsADiscontinuity) {
   const CheckedSample back = c.check(sample(3), 0);                // the plant restarted
   EXPECT_EQ(back.verdict, SampleVerdict::discontinuity);
   EXPECT_FALSE(back.usable());
-  EXPECT_EQ(back.index, 1000u);  // a discontinuity does not move the index
+  EXPECT_EQ(back.index, 1000u);                      // a discontinuity does not move the index
   const CheckedSample next = c.check(sample(4), 0);  // the stream goes on from it: followed
   EXPECT_EQ(next.verdict, SampleVerdict::ok);
   EXPECT_EQ(next.index, 1001u);
@@ -103,12 +104,13 @@ TEST(ImuCheck, RejectsInvalidNonFiniteAndNonUnitSamples) {
     EXPECT_FALSE(r.usable());
   }
   // Within the tolerance (1e-3) a quaternion is accepted.
-  EXPECT_TRUE(c.check([&] {
-                 auto s = sample(counter++);
-                 s.q_WB = {1.0009, 0, 0, 0};
-                 return s;
-               }(),
-               counter * kPeriod)
+  EXPECT_TRUE(c.check(
+                   [&] {
+                     auto s = sample(counter++);
+                     s.q_WB = {1.0009, 0, 0, 0};
+                     return s;
+                   }(),
+                   counter * kPeriod)
                   .usable());
   EXPECT_EQ(c.counters().not_valid, 1u);
   EXPECT_EQ(c.counters().non_finite, 3u);
