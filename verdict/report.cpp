@@ -1,5 +1,8 @@
 #include "verdict/report.hpp"
 
+#include "common/data_files.hpp"
+#include "common/errno_text.hpp"
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -7,10 +10,6 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
-
-#ifndef ADRC_SCRIPTS_DIR
-#error "ADRC_SCRIPTS_DIR must name the source tree's scripts folder"
-#endif
 
 extern char** environ;
 
@@ -32,13 +31,13 @@ CommandResult run_command(const std::vector<std::string>& argv, bool quiet) {
   const int rc = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) {
-    r.error = "cannot start " + argv[0] + ": " + std::strerror(rc);
+    r.error = "cannot start " + argv[0] + ": " + errno_text(rc);
     return r;
   }
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) {
-      r.error = std::string("waitpid: ") + std::strerror(errno);
+      r.error = errno_text("waitpid", errno);
       return r;
     }
   }
@@ -61,7 +60,7 @@ std::string script_path(const std::string& name) {
     const char* env = std::getenv("ADRC_REPORT_SCRIPT");
     if (env != nullptr && *env != '\0') return env;
   }
-  return std::string(ADRC_SCRIPTS_DIR) + "/" + name;
+  return find_data_file("scripts/" + name);
 }
 
 std::string write_report(const std::string& dir, const std::vector<std::string>& args,
