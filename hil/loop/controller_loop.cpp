@@ -63,7 +63,7 @@ void ControllerLoop::run(const rt::StopFlag& stop) noexcept {
   std::optional<rt::AllocationCounter> allocations;
   now_ns_ = rt::monotonic_now_ns();
   timer_.start(now_ns_);
-  while (!stop.stop_requested()) {
+  while (!stop.stop_requested() && !node_.conflict_before_arming()) {
     std::int64_t until = std::min(node_.next_housekeeping_ns(), now_ns_ + config_.max_wait_ns);
     if (config_.mode == RunMode::realtime) until = std::min(until, timer_.deadline().time_ns());
     tx_.clear();

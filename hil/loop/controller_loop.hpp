@@ -6,7 +6,8 @@
 // any due ArmingStatus / NodeStatus), stamps the record with the send time and pushes it into the
 // SPSC queue (and, with DDS, every N-th into the DDS writer's own queue:
 // hil/loop/telemetry_tap.hpp). On a stop request it sends the node's stop frames (zero command,
-// ArmingStatus 0, NodeStatus OFFLINE) and returns.
+// ArmingStatus 0, NodeStatus OFFLINE) and returns; so it does when the node heard another node
+// with its ID before it first armed (ControllerNode::conflict_before_arming()).
 //
 // System calls per cycle (docs/benchmarks.md): one ppoll and one recvmmsg for the frames of a
 // sample (hil/loop/can_bus.hpp), one sendmmsg, one clock read (the send time, which is also the

@@ -18,6 +18,10 @@
 // from the failsafe, hil/node/failsafe.hpp; vendor code = arm state | reason << 8). While not armed
 // and the IMU is silent, a zero command goes out with each ArmingStatus (not in lockstep).
 //
+// Another node with this node's ID (a DroneCAN transfer from it) or another controller (a command
+// frame: this node's own never come back to its socket) is counted; before the node first armed
+// it also stops the node from arming (conflict_before_arming()).
+//
 // Construction validates (throws std::invalid_argument). Every other call is noexcept, allocation
 // free and RT-safe.
 #pragma once
@@ -47,7 +51,10 @@ struct ControllerNodeConfig {
   FailsafeConfig failsafe;
   double arming_status_rate_hz = 10.0;   // (0, 1000]
   double node_status_rate_hz = 1.0;      // [1, 1000] (DroneCAN: at least 1 Hz)
-  std::uint32_t max_counter_gap = 1000;  // CAN FD: larger counter jumps are discontinuities
+  std::uint32_t max_counter_gap = 1000;  // larger counter steps are discontinuities [periods]
+  // Realtime: how far a counter step may stray from the time that passed between the kernel
+  // receive stamps (the senders' jitter) before it is a discontinuity, [1 us, 10 s].
+  std::int64_t counter_slack_ns = 20'000'000;
 
   // Validates this and the controller's parameters; throws std::invalid_argument.
   void validate() const;
@@ -74,6 +81,10 @@ struct ControllerNodeCounters {
   std::uint64_t records = 0;
   std::uint64_t references_accepted = 0;  // new values from the reference mailbox
   std::uint64_t references_rejected = 0;  // ... that the reference generator refused
+  // Another node where only this one should be (issue 12.2): a DroneCAN transfer from this node's
+  // own ID, or a command (TorqueCommand(Fd), RawCommand, ArmingStatus) this node did not send.
+  std::uint64_t id_conflicts = 0;
+  std::uint64_t foreign_commands = 0;
 };
 
 class ControllerNode {
@@ -112,8 +123,12 @@ class ControllerNode {
   const control::AttitudeController& controller() const noexcept { return controller_; }
   const ControllerNodeCounters& counters() const noexcept { return counters_; }
   const ControllerNodeConfig& config() const noexcept { return config_; }
+  // Another node with this ID, or another controller, was heard before this one first armed: the
+  // node does not arm, and the loop ends with an error. RT-safe.
+  bool conflict_before_arming() const noexcept { return conflict_before_arming_; }
 
  private:
+  void note_conflict() noexcept;
   FrameOutcome on_sample(const can::bench::ImuSample& s, const RxTime& time, TxBatch& tx,
                          ControllerRecord& rec) noexcept;
   void append_command(std::uint32_t counter, std::int64_t now_ns, TxBatch& tx) noexcept;
@@ -141,7 +156,9 @@ class ControllerNode {
   std::int64_t node_status_period_ns_;
   std::int64_t next_arming_ns_;
   std::int64_t next_node_status_ns_;
-  bool armed_sent_ = false;      // the armed state the bus was last told
+  bool armed_sent_ = false;  // the armed state the bus was last told
+  bool ever_armed_ = false;
+  bool conflict_before_arming_ = false;
   std::uint64_t arm_index_ = 0;  // sample index the controller (re-)armed on
   // The last answer, for duplicates and held commands.
   TxBatch last_command_;
