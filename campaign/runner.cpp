@@ -120,8 +120,9 @@ HilOutcome run_hil_subset(const CampaignSpec& spec, const Table& table, const st
     const Point point = make_point(spec, index);
     const std::string folder = "hil/point-" + std::to_string(index);
     const std::string run_dir = (fs::path(dir) / folder).string();
+    // The campaign owns its point folders: --force empties one left by an earlier campaign.
     std::vector<std::string> argv{o.hil_run, spec.scenario_file, "--mode", o.mode, "--out",
-                                  run_dir,   "--quiet"};
+                                  run_dir,   "--quiet",          "--force", "--no-report"};
     for (const std::string& ov : point.overrides) {
       argv.push_back("--set");
       argv.push_back(ov);

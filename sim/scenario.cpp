@@ -3,6 +3,7 @@
 #include "sim/scenario.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -465,11 +466,13 @@ void apply_override(YAML::Node& root, const std::string& text, const std::string
     while (i < path.size() && path[i] == '[') {
       const std::size_t close = path.find(']', i);
       if (close == std::string::npos) bad("unclosed '['");
-      try {
-        steps.push_back({"", std::stol(path.substr(i + 1, close - i - 1))});
-      } catch (const std::exception&) {
-        bad("bad index in '" + path.substr(i, close - i + 1) + "'");
+      const std::string digits = path.substr(i + 1, close - i - 1);
+      if (digits.empty() || digits.size() > 9 ||
+          digits.find_first_not_of("0123456789") != std::string::npos) {
+        bad("bad index '" + path.substr(i, close - i + 1) +
+            "': an index is a number from 0 (the first entry is [0]; no negative indices)");
       }
+      steps.push_back({"", std::stol(digits)});
       i = close + 1;
     }
     if (i < path.size() && path[i] == '.') ++i;
@@ -492,8 +495,15 @@ void apply_override(YAML::Node& root, const std::string& text, const std::string
       YAML::Node child = node[st.key];
       node.reset(child);
     } else {
-      if (!node.IsSequence() || static_cast<std::size_t>(st.index) >= node.size()) {
-        bad("index [" + std::to_string(st.index) + "] is not in a sequence of that length");
+      const std::string where = k > 0 && !steps[k - 1].key.empty() ? "'" + steps[k - 1].key + "'"
+                                                                    : "the value";
+      if (!node.IsSequence()) {
+        bad("index [" + std::to_string(st.index) + "]: " + where + " is not a sequence");
+      }
+      if (static_cast<std::size_t>(st.index) >= node.size()) {
+        bad("index [" + std::to_string(st.index) + "] is past the end: " + where + " has " +
+            std::to_string(node.size()) + " entries" +
+            (node.size() > 0 ? " ([0] to [" + std::to_string(node.size() - 1) + "])" : ""));
       }
       if (last) {
         node[static_cast<std::size_t>(st.index)] = value;
@@ -546,11 +556,26 @@ ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& s
 }
 
 ScenarioConfig load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ScenarioError(path, "is a folder, not a scenario file (a YAML file, e.g. "
+                              "scenarios/paper.yaml)");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path, "cannot open the scenario file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scenario(text.str(), path, overrides);
+  // Bounded: a device (/dev/zero) or a huge file is not read to its end.
+  std::string text(kMaxScenarioBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw ScenarioError(path, "cannot read the scenario file");
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxScenarioBytes) {
+    throw ScenarioError(path, "is larger than " + std::to_string(kMaxScenarioBytes >> 20) +
+                                  " MiB: not a scenario file");
+  }
+  if (text.find('\0') != std::string::npos) {
+    throw ScenarioError(path, "contains NUL bytes: not a text (YAML) scenario file");
+  }
+  return parse_scenario(text, path, overrides);
 }
 
 }  // namespace adrc::sim

@@ -11,6 +11,7 @@
 // Loading is not real-time: it allocates and throws ScenarioError (a std::invalid_argument).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -56,7 +57,9 @@ void apply_rates(ScenarioConfig& s) noexcept;
 
 // Reads, applies `overrides` ("path=value", value in YAML, e.g. "controller.eso={bandwidth_rad_s:
 // [30, 30, 30]}" or "duration_s=2"; path keys separated by '.', sequence entries as [i]) and
-// validates. Throws ScenarioError naming the file, line, path and what is wrong.
+// validates. Throws ScenarioError naming the file, line, path and what is wrong. Reads at most
+// kMaxScenarioBytes (a folder, a device such as /dev/zero, a huge or binary file: a clear error).
+inline constexpr std::size_t kMaxScenarioBytes = std::size_t{1} << 20;
 ScenarioConfig load_scenario(const std::string& path,
                              const std::vector<std::string>& overrides = {});
 // The same from YAML text; `source_name` stands for the file in messages.

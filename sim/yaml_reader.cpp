@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace adrc::sim {
 
@@ -10,6 +12,28 @@ namespace {
 
 std::string index_path(const std::string& path, std::size_t i) {
   return path + "[" + std::to_string(i) + "]";
+}
+
+// Levenshtein distance, for "did you mean" (keys are short).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// A name close enough to `key` to be its typo: at most 2 edits, and fewer than half its length.
+bool looks_like_typo(const std::string& key, const std::string& name) {
+  const std::size_t d = edit_distance(key, name);
+  return d > 0 && d <= 2 && 2 * d < std::max(key.size(), name.size());
 }
 
 std::string location(const std::string& name, const YAML::Mark& mark) {
@@ -215,7 +239,15 @@ void MapReader::get(const char* key, std::string& out) {
 void MapReader::require(std::initializer_list<const char*> keys) {
   for (const char* key : keys) {
     if (has(key)) continue;
-    const std::string what = std::string("missing required key '") + key + "'";
+    std::string what = std::string("missing required key '") + key + "'";
+    if (node_.IsMap()) {
+      for (const auto& kv : node_) {
+        if (kv.first.IsScalar() && looks_like_typo(key, kv.first.Scalar())) {
+          what += "; unknown key '" + kv.first.Scalar() + "' (did you mean '" + key + "'?)";
+          source_->fail(kv.first, path_, what);
+        }
+      }
+    }
     if (path_.empty()) source_->fail(node_, "", what);
     source_->fail_at_path({"", path_, -1, "", "", "", what});
   }
@@ -251,10 +283,16 @@ void MapReader::finish() {
     seen.push_back(key);
     if (std::find(known_.begin(), known_.end(), key) == known_.end()) {
       std::string allowed;
-      for (const auto& a : known_) allowed += (allowed.empty() ? "" : ", ") + a;
+      std::string guess;
+      for (const auto& a : known_) {
+        allowed += (allowed.empty() ? "" : ", ") + a;
+        if (guess.empty() && looks_like_typo(a, key)) guess = a;
+      }
       source_->fail(k, path_,
-                    "unknown key '" + key + "' (allowed here: " +
-                        (allowed.empty() ? std::string("none") : allowed) + ")");
+                    "unknown key '" + key + "'" +
+                        (guess.empty() ? std::string() : " (did you mean '" + guess + "'?)") +
+                        " (allowed here: " + (allowed.empty() ? std::string("none") : allowed) +
+                        ")");
     }
   }
 }

@@ -170,9 +170,14 @@ CriterionResult completion(const RunFacts& f) {
   r.over = "run";
   r.min = static_cast<double>(f.steps_expected);
   r.value = static_cast<double>(f.steps_done);
-  const bool ok = f.steps_done == f.steps_expected && f.incomplete_reason.empty();
+  // A run of no step (a duration shorter than one control period) measured nothing: incomplete.
+  const bool ok =
+      f.steps_expected > 0 && f.steps_done == f.steps_expected && f.incomplete_reason.empty();
   r.outcome = ok ? Outcome::pass : Outcome::fail;
   r.message = std::to_string(f.steps_done) + " of " + std::to_string(f.steps_expected) + " steps";
+  if (f.steps_expected == 0) {
+    r.message += "; no step ran: the duration is shorter than one control period";
+  }
   if (!f.incomplete_reason.empty()) r.message += "; " + f.incomplete_reason;
   return r;
 }

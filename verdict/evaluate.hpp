@@ -34,7 +34,7 @@ const char* to_string(Outcome o) noexcept;
 
 // What a run measured. `metrics` is metrics.json's "metrics" object (sim::metrics_json), `bus`
 // its "bus_metrics" (verdict/bus_metrics.hpp) or null. The run is complete when
-// `steps_done == steps_expected` and `incomplete_reason` is empty.
+// `steps_done == steps_expected > 0` and `incomplete_reason` is empty.
 struct RunFacts {
   RunKind kind = RunKind::offline;
   Json metrics;

@@ -97,6 +97,11 @@ std::string junit_xml(const Verdict& v, const SuiteInfo& suite) {
     if (r.outcome == Outcome::not_applicable) {
       ++counts.skipped;
       cases += "      <skipped" + attr("message", r.message) + "/>\n";
+    } else if (&r == &v.results.front() && !v.completed) {
+      // A run that did not complete is an error of the run, not a threshold missed.
+      ++counts.errors;
+      cases += "      <error" + attr("message", "run incomplete: " + r.message) +
+               attr("type", "incomplete") + "/>\n";
     } else {
       ++counts.failures;
       const std::string message = r.metric + " = " + r.message;

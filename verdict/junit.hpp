@@ -1,7 +1,8 @@
 // A verdict as JUnit XML, as Jenkins (junit plugin), GitLab (artifacts:reports:junit) and GitHub
 // test reporters read it: <testsuites> holding one <testsuite> per run, one <testcase> per
 // criterion ("run completed" first), a failed criterion as <failure message="value and
-// threshold" type="threshold">, a criterion that does not apply as <skipped message=...>, a run
+// threshold" type="threshold">, a run that did not complete as <error type="incomplete"> on "run
+// completed", a criterion that does not apply as <skipped message=...>, a run
 // that could not be judged at all as one <error>. classname is "<scenario>.<offline|bus>", so a
 // CI report groups the offline and the bus run of one scenario. Not RT-safe.
 #pragma once

@@ -22,6 +22,30 @@ Json read_json(const std::string& path) {
   }
 }
 
+// The controller trips a failsafe when the IMU goes silent at the plant's end, before the
+// launcher's SIGTERM reaches it: not a failsafe of the run. With the plant's end time
+// (hil.plant_end_ns, CLOCK_MONOTONIC like the events) and a complete event log, "failsafes"
+// counts those that entered failsafe from armed before it; otherwise it stays the total.
+void only_failsafes_before_the_end(Json& bus, const Json& controller, const Json& hil) {
+  if (!hil.contains("plant_end_ns") || !hil["plant_end_ns"].is_number_integer()) return;
+  if (!controller.contains("failsafe")) return;
+  const Json& fs = controller["failsafe"];
+  if (!fs.contains("events") || !fs["events"].is_array() || !fs.contains("failsafes")) return;
+  const auto end_ns = hil["plant_end_ns"].get<std::int64_t>();
+  std::uint64_t entered = 0, before_end = 0;
+  for (const Json& e : fs["events"]) {
+    if (e.value("from", "") != "armed" || e.value("to", "") != "failsafe" ||
+        e.value("reason", "") == "operator_stop") {
+      continue;
+    }
+    ++entered;
+    if (e.value("time_ns", std::int64_t{0}) <= end_ns) ++before_end;
+  }
+  if (entered != fs["failsafes"].get<std::uint64_t>()) return;  // the log lost events
+  bus["failsafes"] = before_end;
+  bus["failsafes_after_end"] = entered - before_end;
+}
+
 }  // namespace
 
 std::string read_text_file(const std::string& path) {
@@ -60,6 +84,7 @@ RunFacts bus_facts(const Json& doc, const Json& controller, const Json& plant,
   f.kind = RunKind::bus;
   f.metrics = doc.value("metrics", Json::object());
   f.bus = bus_metrics(controller, plant);
+  only_failsafes_before_the_end(f.bus, controller, doc.value("hil", Json::object()));
   f.steps_expected = scenario.num_steps();
   const Json node = plant.value("node", Json::object());
   const double plant_time_s = node.value("plant_time_s", 0.0);

@@ -23,7 +23,9 @@ RunFacts offline_facts(const Json& run_document, std::uint64_t expected_steps);
 
 // A bus run (hil-run): its metrics.json document with the "hil" part, the two summaries. Complete
 // when both programs exited 0, the plant's loop says "finished" and its plant time covers the
-// scenario's steps.
+// scenario's steps. With hil.plant_end_ns in the document, bus "failsafes" counts only those
+// before the plant's end (the one the controller trips when the IMU stops at the end is
+// "failsafes_after_end").
 RunFacts bus_facts(const Json& run_document, const Json& controller_summary,
                    const Json& plant_summary, const sim::ScenarioConfig& scenario);
 

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "apps/cli_parse.hpp"
 #include "campaign/campaign.hpp"
 #include "campaign/runner.hpp"
 #include "campaign/table.hpp"
@@ -80,7 +81,7 @@ int merge_main(int argc, char** argv) {
   std::vector<std::string> shards;
   app.add_option("SHARD_DIR", shards, "the shards' --out folders")->required();
   add_output_options(app, o);
-  CLI11_PARSE(app, argc, argv);
+  ADRC_CLI_PARSE(app, argc, argv);
   std::vector<cp::Table> tables;
   try {
     for (const std::string& d : shards) tables.push_back(cp::read_table(d));
@@ -144,7 +145,7 @@ int main(int argc, char** argv) {
   app.add_option("--hil-mode", hil.mode, "hil-run's mode")
       ->check(CLI::IsMember({"lockstep", "realtime"}))
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  ADRC_CLI_PARSE(app, argc, argv);
 
   cp::CampaignSpec spec;
   cp::Shard shard;

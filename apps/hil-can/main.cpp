@@ -3,6 +3,7 @@
 #include <exception>
 #include <iostream>
 
+#include "apps/cli_parse.hpp"
 #include "apps/hil-can/busload_command.hpp"
 #include "apps/hil-can/decode_command.hpp"
 #include "apps/hil-can/status_command.hpp"
@@ -19,7 +20,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int code = app.exit(e);  // help: 0; a bad option: 2, as every program (apps/cli_parse.hpp)
+    return code == 0 ? 0 : adrc::apps::kExitUsage;
   } catch (const std::exception& e) {
     std::cerr << "hil-can: error: " << e.what() << "\n";
     return 1;

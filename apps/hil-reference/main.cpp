@@ -16,6 +16,7 @@
 #include <iostream>
 #include <thread>
 
+#include "apps/cli_parse.hpp"
 #include "control/quaternion.hpp"
 #include "dds/cli.hpp"
 #include "dds/clock.hpp"
@@ -169,7 +170,7 @@ int main(int argc, char** argv) {
   auto* paper = app.add_subcommand(
       "paper", "the paper's trajectory: w_d = (0.1 sin 0.5t, 0.1 sin t, 0.1 sin 2t) rad/s");
   auto* hold = app.add_subcommand("hold", "hold the current desired attitude (w_d = 0)");
-  CLI11_PARSE(app, argc, argv);
+  ADRC_CLI_PARSE(app, argc, argv);
 
   dds::install_stop_handler();
   try {

@@ -1,8 +1,10 @@
 // hil-run SCENARIO [--can IFACE] [--mode realtime|lockstep] [--out DIR] [...]: the launcher. Starts
 // hil-plant and hil-controller on one bus for a scenario, waits for the end, stops both cleanly and
-// gathers both logs, summaries and the run's metrics in DIR (hil/process/launcher.hpp,
-// docs/hil.md). scripts/hil is the same with the build tree found for you.
+// gathers both logs, summaries, the run's metrics and its verdict (junit.xml) in DIR
+// (hil/process/launcher.hpp, docs/hil.md). Exit status: 0 passed, 3 ran and a criterion failed,
+// 2 bad options or scenario, 1 the run failed or did not complete, 130 interrupted. scripts/hil is the same with the build tree found for you.
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 
@@ -15,8 +17,12 @@ int main(int argc, char** argv) {
       "hil-controller, waits until the plant has run the scenario (its duration on the wall "
       "clock in realtime, every sample in lockstep), stops the controller with SIGTERM (zero "
       "command and disarm on the bus), checks both exit codes, joins the two logs into "
-      "DIR/log.csv (hil-sim's format) and writes DIR/metrics.json with sim's metrics. Works on "
-      "vcan (scripts/vcan-sandbox -- scripts/hil ...) and on a real interface.",
+      "DIR/log.csv (hil-sim's format), judges the run against the scenario's expect: criteria "
+      "and writes DIR/metrics.json (metrics and verdict), DIR/junit.xml and DIR/report.html. "
+      "Exit status: 0 every criterion passed, 3 a criterion failed, 2 bad options or scenario "
+      "(or a non-empty DIR without --force), 1 the run failed or did not complete, 130 "
+      "interrupted. Works on vcan (scripts/vcan-sandbox -- scripts/hil ...) and on a real "
+      "interface.",
       "hil-run"};
   adrc::hil::LaunchConfig c;
   c.plant_exe = HIL_PLANT_EXE;
@@ -26,7 +32,8 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("--can", c.iface, "CAN interface")->capture_default_str();
   adrc::hil::add_mode_option(app, c.mode, "realtime (wall clock) or lockstep (sample by sample)");
-  app.add_option("--out,-o", c.out_dir, "run folder (created)")->capture_default_str();
+  app.add_option("--out,-o", c.out_dir, "run folder: new or empty (see --force)")
+      ->capture_default_str();
   adrc::hil::add_actuation_option(app, c.actuation);
   app.add_flag("--fd", c.fd, "CAN FD bench frames (the interface must be FD capable)");
   app.add_option("--set", c.overrides, "override a scenario value, PATH=VALUE (repeatable)");
@@ -37,7 +44,13 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   app.add_option("--timeout", c.timeout_s,
                  "give up if the plant has not finished after this many seconds (default: "
-                 "duration + 60 s in realtime, 20 x duration + 60 s in lockstep)");
+                 "duration + 60 s in realtime, 20 x duration + 60 s in lockstep)")
+      ->check(adrc::hil::positive_seconds());
+  app.add_flag("--force", c.force, "empty the run folder first if it is not empty (else refused)");
+  app.add_flag("--no-report", [&c](std::int64_t) { c.report = false; },
+               "do not write report.html (it needs /usr/bin/python3 with matplotlib)");
+  app.add_flag("--no-progress", [&c](std::int64_t) { c.progress = false; },
+               "no progress line (it is shown on a terminal only)");
   app.add_option("--plant-exe", c.plant_exe, "the hil-plant program")->capture_default_str();
   app.add_option("--controller-exe", c.controller_exe, "the hil-controller program")
       ->capture_default_str();

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli_parse.hpp"
 #include "sim/scenario.hpp"
 #include "sim/simulation.hpp"
 #include "verdict/report.hpp"
@@ -63,7 +64,7 @@ int main(int argc, char** argv) {
                "do not write report.html (it needs /usr/bin/python3 with matplotlib)");
   app.add_flag("--no-progress", no_progress, "no progress line (it is shown on a terminal only)");
   app.add_flag("--quiet,-q", quiet, "print only errors");
-  CLI11_PARSE(app, argc, argv);
+  ADRC_CLI_PARSE(app, argc, argv);
 
   adrc::sim::ScenarioConfig scenario;
   try {
@@ -124,6 +125,11 @@ int main(int argc, char** argv) {
   if (!quiet) {
     std::printf("wrote %s/{log.csv,metrics.json,junit.xml,scenario.yaml%s}\n", dir.c_str(),
                 no_report ? "" : ",report.html");
+  }
+  if (!result_verdict.completed) {
+    std::fprintf(stderr, "hil-sim: error: the run did not complete: %s\n",
+                 result_verdict.results.front().message.c_str());
+    return 1;
   }
   return result_verdict.ok() ? 0 : kExitCriteriaFailed;
 }

@@ -7,6 +7,7 @@
 #include <exception>
 #include <iostream>
 
+#include "apps/cli_parse.hpp"
 #include "commands.hpp"
 #include "dds/stop_signal.hpp"
 
@@ -75,7 +76,7 @@ int main(int argc, char** argv) {
                    "(discovery delays the first samples)")
       ->check(CLI::NonNegativeNumber);
 
-  CLI11_PARSE(app, argc, argv);
+  ADRC_CLI_PARSE(app, argc, argv);
   adrc::dds::install_stop_handler();
   try {
     if (echo_cmd->parsed()) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli_parse.hpp"
 #include "verdict/run_dir.hpp"
 
 int main(int argc, char** argv) {
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("--label", labels, "a column name per folder (default: the folder's name)");
   app.add_flag("--no-write", no_write, "only print; leave the folders as they are");
   app.add_flag("--quiet,-q", quiet, "print only errors");
-  CLI11_PARSE(app, argc, argv);
+  ADRC_CLI_PARSE(app, argc, argv);
   if (!labels.empty() && labels.size() != dirs.size()) {
     std::fprintf(stderr, "hil-verdict: error: %zu --label for %zu folders\n", labels.size(),
                  dirs.size());

@@ -20,6 +20,7 @@
 #include <optional>
 #include <string>
 
+#include "apps/cli_parse.hpp"
 #include "rt/clock.hpp"
 #include "rt/deadline.hpp"
 #include "rt/loop_stats.hpp"
@@ -163,7 +164,7 @@ int main(int argc, char** argv) {
   app.add_flag("--require-rt", o.require_rt,
                "exit with status 2 if any real-time setting was refused");
   app.add_option("--samples", o.samples_path, "write every wake-up latency [ns] to this file");
-  CLI11_PARSE(app, argc, argv);
+  ADRC_CLI_PARSE(app, argc, argv);
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

@@ -151,7 +151,10 @@ const FailsafeEvent& Failsafe::event(std::size_t i) const noexcept {
 }
 
 void Failsafe::enter(ArmState to, FailsafeReason reason, std::int64_t now_ns) noexcept {
-  events_[counters_.events % kEventLog] = FailsafeEvent{now_ns, state_, to, reason};
+  // Event times never go backwards: a sample's time is its kernel receive stamp, which can be
+  // older than the clock reading of a timeout decided before that sample was read.
+  last_event_ns_ = std::max(now_ns, last_event_ns_);
+  events_[counters_.events % kEventLog] = FailsafeEvent{last_event_ns_, state_, to, reason};
   ++counters_.events;
   state_ = to;
   reason_ = reason;

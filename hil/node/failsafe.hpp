@@ -24,6 +24,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 namespace adrc::hil {
 
@@ -126,6 +127,7 @@ class Failsafe {
   ArmState state_ = ArmState::starting;
   FailsafeReason reason_ = FailsafeReason::none;
   std::int64_t last_sample_ns_ = 0;
+  std::int64_t last_event_ns_ = std::numeric_limits<std::int64_t>::min();  // events are monotonic
   std::uint32_t valid_in_row_ = 0;
   std::uint32_t invalid_in_row_ = 0;
   std::uint32_t ramp_done_ = 0;  // armed samples since the last (re-)arm, saturating

@@ -10,5 +10,5 @@ add_library(hil_process STATIC
   programs.cpp
   scenario_nodes.cpp)
 target_include_directories(hil_process PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hil_process PUBLIC hil_node hil_loop hil_log hil_bridge sim rt CLI11::CLI11)
+target_link_libraries(hil_process PUBLIC hil_node hil_loop hil_log hil_bridge sim rt verdict CLI11::CLI11)
 adrc_target_defaults(hil_process)

@@ -1,14 +1,19 @@
 #include "hil/process/launcher.hpp"
 
 #include <signal.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <charconv>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <stdexcept>
 #include <type_traits>
 
+#include "common/config_error.hpp"
 #include "hil/log/run_join.hpp"
 #include "hil/process/child_process.hpp"
 #include "hil/process/options.hpp"
@@ -17,6 +22,8 @@
 #include "rt/stop_signals.hpp"
 #include "sim/metrics.hpp"
 #include "sim/scenario.hpp"
+#include "verdict/report.hpp"
+#include "verdict/run_dir.hpp"
 
 namespace adrc::hil {
 
@@ -73,21 +80,194 @@ void report_failure(std::FILE* err, const char* who, int code, const std::string
                log.c_str(), tail_lines(log, 8).c_str());
 }
 
+// The run folder: new, or empty, or emptied with --force (never a mix of two runs' files). Throws
+// ConfigError (a usage error: nothing was started) for a non-empty folder without --force.
+void prepare_run_dir(const LaunchConfig& c) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(c.out_dir, ec) && !fs::is_directory(c.out_dir, ec)) {
+    throw ConfigError({"", "--out", -1, c.out_dir, "a folder", "", "is not a folder"});
+  }
+  if (fs::is_directory(c.out_dir, ec) && !fs::is_empty(c.out_dir, ec)) {
+    if (!c.force) {
+      throw ConfigError({"", "--out", -1, c.out_dir,
+                         "a new or empty folder, or --force to empty it", "",
+                         "is not empty (a previous run?)"});
+    }
+    for (const fs::directory_entry& e : fs::directory_iterator(c.out_dir)) {
+      fs::remove_all(e.path(), ec);
+      if (ec) {
+        throw std::runtime_error(e.path().string() + ": cannot remove (--force): " + ec.message());
+      }
+    }
+  }
+  make_log_dir(c.out_dir);
+  verdict::remove_result_files(c.out_dir);
+}
+
+// How the two processes ended.
+struct RunEnd {
+  int plant_code = 0;
+  int controller_code = 0;
+  std::optional<int> interrupted;  // the signal
+  bool timed_out = false;
+  bool controller_died = false;
+  double timeout_s = 0.0;
+  double wall_s = 0.0;
+};
+
+// Why the run did not complete, as the launcher saw it ("" if it did not see a reason; the
+// summaries and exit codes add theirs in verdict::bus_facts).
+std::string launcher_reason(const RunEnd& e) {
+  std::string why;
+  const auto add = [&why](const std::string& s) { why += (why.empty() ? "" : "; ") + s; };
+  if (e.interrupted) add(std::string("interrupted by ") + rt::StopSignals::name(*e.interrupted));
+  if (e.timed_out) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "the plant did not finish within the timeout (%.0f s)",
+                  e.timeout_s);
+    add(buf);
+  }
+  if (e.controller_died) add("the controller ended before the plant");
+  return why;
+}
+
+// Cell `column` of the last complete row of plant.csv (1: plant time t [s], 2: tick [ns]) as
+// text, or nullopt.
+std::optional<std::string> last_plant_cell(const std::string& path, std::size_t column) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return std::nullopt;
+  const std::streamoff size = in.tellg();
+  const std::streamoff from = std::max<std::streamoff>(0, size - 4096);
+  in.seekg(from);
+  std::string tail(static_cast<std::size_t>(size - from), '\0');
+  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+  const std::size_t end = tail.rfind('\n');
+  if (end == std::string::npos || end == 0) return std::nullopt;
+  const std::size_t begin = tail.rfind('\n', end - 1);
+  if (begin == std::string::npos) return std::nullopt;
+  const std::string row = tail.substr(begin + 1, end - begin - 1);
+  std::size_t cell = 0;
+  for (std::size_t k = 0; k < column; ++k) {
+    const std::size_t comma = row.find(',', cell);
+    if (comma == std::string::npos) return std::nullopt;
+    cell = comma + 1;
+  }
+  return row.substr(cell, row.find(',', cell) - cell);
+}
+
+template <class T>
+std::optional<T> number_cell(const std::optional<std::string>& text) {
+  if (!text || text->empty()) return std::nullopt;
+  T v{};
+  const auto r = std::from_chars(text->data(), text->data() + text->size(), v);
+  if (r.ec != std::errc() || r.ptr != text->data() + text->size()) return std::nullopt;
+  return v;
+}
+
+// "t 12.0 / 30.0 s plant time (40 %), 0.9x real time, 14 s wall", rewritten in place on a
+// terminal once a second (plant.csv is written in blocks: the figure may lag).
+void print_progress(std::FILE* out, const LaunchConfig& c, const sim::ScenarioConfig& s,
+                    double wall_s) {
+  const std::optional<double> t = number_cell<double>(last_plant_cell(c.out_dir + "/plant.csv", 1));
+  if (t) {
+    std::fprintf(out, "\r\033[Kt %.1f / %.1f s plant time (%.0f %%), %.2fx real time, %.0f s wall",
+                 *t, s.duration_s, 100.0 * *t / std::max(s.duration_s, 1e-12),
+                 wall_s > 0.0 ? *t / wall_s : 0.0, wall_s);
+  } else {
+    std::fprintf(out, "\r\033[Kwaiting for the plant's first rows, %.0f s wall", wall_s);
+  }
+  std::fflush(out);
+}
+
+nlohmann::ordered_json read_json_or_empty(const std::string& path) {
+  if (!std::filesystem::exists(path)) return nlohmann::ordered_json::object();
+  try {
+    return nlohmann::ordered_json::parse(verdict::read_text_file(path));
+  } catch (const std::exception&) {
+    return nlohmann::ordered_json::object();  // a cut summary: its figures read as missing
+  }
+}
+
+// A run that could not be judged (no logs to join, the join failed): metrics.json and junit.xml
+// say so, so that nothing in the folder looks like a result.
+void write_error_files(const LaunchConfig& c, const sim::ScenarioConfig& s, const RunEnd& e,
+                       const std::string& message) {
+  verdict::remove_result_files(c.out_dir);
+  nlohmann::ordered_json doc;
+  doc["scenario"] = s.name;
+  doc["completed"] = false;
+  doc["error"] = message;
+  nlohmann::ordered_json v;
+  v["status"] = "error";
+  v["run_kind"] = "bus";
+  v["completed"] = false;
+  v["message"] = message;
+  doc["verdict"] = v;
+  verdict::write_text_file_atomic(c.out_dir + "/metrics.json", doc.dump(2) + "\n");
+  verdict::write_text_file_atomic(
+      c.out_dir + "/junit.xml",
+      verdict::junit_error_xml(
+          verdict::suite_info("hil-run", s, verdict::RunKind::bus, e.wall_s, c.overrides),
+          message));
+}
+
+// Judges the joined run (metrics.json as join_run_dir wrote it) against the scenario's criteria,
+// writes metrics.json (with bus_metrics and verdict) and junit.xml, prints the verdict table.
+verdict::Verdict judge_run(const LaunchConfig& c, const sim::ScenarioConfig& s, const RunEnd& e,
+                           std::FILE* out) {
+  const std::string dir = c.out_dir;
+  const verdict::Json doc = nlohmann::ordered_json::parse(
+      verdict::read_text_file(dir + "/metrics.json"));
+  verdict::RunFacts facts =
+      verdict::bus_facts(doc, read_json_or_empty(dir + "/controller-summary.json"),
+                         read_json_or_empty(dir + "/plant-summary.json"), s);
+  const std::string mine = launcher_reason(e);
+  if (!mine.empty()) {
+    facts.incomplete_reason = facts.incomplete_reason.empty()
+                                  ? mine
+                                  : mine + "; " + facts.incomplete_reason;
+  }
+  const verdict::Verdict v = verdict::evaluate(s.expect, facts);
+  verdict::write_verdict_files(
+      dir, doc, facts, v,
+      verdict::suite_info("hil-run", s, verdict::RunKind::bus, e.wall_s, c.overrides));
+  if (!c.quiet) {
+    std::fputs(verdict::verdict_table(v).c_str(), out);
+    std::fflush(out);
+  }
+  return v;
+}
+
+void write_report(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
+  if (!c.report) return;
+  const std::string problem = verdict::write_report(c.out_dir, {}, true);
+  if (!problem.empty()) {
+    std::fprintf(err, "hil-run: warning: report.html: %s\n", problem.c_str());
+  } else if (!c.quiet) {
+    std::fprintf(out, "report: %s/report.html\n", c.out_dir.c_str());
+  }
+}
+
 }  // namespace
 
 int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
   sim::ScenarioConfig scenario;
   try {
     scenario = sim::load_scenario(c.scenario, scenario_overrides(c.overrides, c.actuation));
-    make_log_dir(c.out_dir);
+    prepare_run_dir(c);
     std::ofstream(c.out_dir + "/scenario.yaml", std::ios::trunc) << scenario.effective_yaml;
-  } catch (const std::exception& e) {
+  } catch (const std::invalid_argument& e) {  // ScenarioError, ConfigError
     std::fprintf(err, "hil-run: error: %s\n", e.what());
     return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(err, "hil-run: error: %s\n", e.what());
+    return 1;
   }
-  const double timeout_s = c.timeout_s > 0.0             ? c.timeout_s
-                           : c.mode == RunMode::lockstep ? 60.0 + 20.0 * scenario.duration_s
-                                                         : 60.0 + scenario.duration_s;
+  RunEnd end;
+  end.timeout_s = c.timeout_s > 0.0             ? c.timeout_s
+                  : c.mode == RunMode::lockstep ? 60.0 + 20.0 * scenario.duration_s
+                                                : 60.0 + scenario.duration_s;
   rt::StopSignals signals;  // the children get a clean mask (ChildProcess)
   const std::vector<std::string> args = common_args(c);
   const std::string plant_log = c.out_dir + "/plant.log";
@@ -99,6 +279,11 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
     controller.emplace(concat({c.controller_exe}, args, c.controller_args), controller_log);
   } catch (const std::exception& e) {
     std::fprintf(err, "hil-run: error: %s\n", e.what());
+    if (plant) stop(*plant, std::chrono::seconds(2));
+    try {
+      write_error_files(c, scenario, end, std::string("cannot start: ") + e.what());
+    } catch (const std::exception&) {
+    }
     return 1;
   }
   if (!c.quiet) {
@@ -109,64 +294,87 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
                  c.fd ? ", CAN FD" : "", plant->pid(), controller->pid());
     std::fflush(out);
   }
+  const bool show_progress = c.progress && !c.quiet && ::isatty(::fileno(out)) == 1;
   const auto start = std::chrono::steady_clock::now();
-  std::optional<int> interrupted;
-  bool timed_out = false;
-  bool controller_died = false;
+  const auto wall_s = [&start] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  double next_progress_s = 1.0;
   for (;;) {
     if (plant->wait_for(std::chrono::milliseconds(0))) break;
     if (controller->wait_for(std::chrono::milliseconds(0))) {
-      controller_died = true;
+      end.controller_died = true;
       break;
     }
     if (auto s = signals.wait(std::chrono::milliseconds(50))) {
-      interrupted = *s;
+      end.interrupted = *s;
       break;
     }
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
-        timeout_s) {
-      timed_out = true;
+    if (wall_s() > end.timeout_s) {
+      end.timed_out = true;
       break;
+    }
+    if (show_progress && wall_s() >= next_progress_s) {
+      print_progress(out, c, scenario, wall_s());
+      next_progress_s += 1.0;
     }
   }
+  if (show_progress) std::fputs("\r\033[K", out);
+  end.wall_s = wall_s();
   // The controller goes last (its SIGTERM handling zeroes and disarms on the bus).
-  const int plant_code = stop(*plant, std::chrono::seconds(10));
-  const int controller_code = stop(*controller, std::chrono::seconds(10));
-  if (interrupted) {
-    std::fprintf(err, "hil-run: %s: both processes stopped; logs in %s\n",
-                 rt::StopSignals::name(*interrupted), c.out_dir.c_str());
-    return 130;
-  }
+  end.plant_code = stop(*plant, std::chrono::seconds(10));
+  end.controller_code = stop(*controller, std::chrono::seconds(10));
   int status = 0;
-  if (timed_out) {
+  if (end.interrupted) {
+    std::fprintf(err, "hil-run: %s: both processes stopped; logs in %s\n",
+                 rt::StopSignals::name(*end.interrupted), c.out_dir.c_str());
+    status = 130;
+  }
+  if (end.timed_out) {
     std::fprintf(err, "hil-run: the plant did not finish within %.0f s (use --timeout)\n",
-                 timeout_s);
+                 end.timeout_s);
     status = 1;
   }
-  if (controller_died) {
+  if (end.controller_died) {
     std::fprintf(err, "hil-run: the controller ended before the plant\n");
     status = 1;
   }
-  if (plant_code != 0) {
-    report_failure(err, "hil-plant", plant_code, plant_log);
-    status = 1;
+  if (end.plant_code != 0) {
+    report_failure(err, "hil-plant", end.plant_code, plant_log);
+    if (status == 0) status = 1;
   }
-  if (controller_code != 0) {
-    report_failure(err, "hil-controller", controller_code, controller_log);
-    status = 1;
+  if (end.controller_code != 0) {
+    report_failure(err, "hil-controller", end.controller_code, controller_log);
+    if (status == 0) status = 1;
   }
+  const auto fail_unjudged = [&](const std::string& message) {
+    std::fprintf(err, "hil-run: error: %s\n", message.c_str());
+    try {
+      write_error_files(c, scenario, end, message);
+    } catch (const std::exception& e) {
+      std::fprintf(err, "hil-run: error: %s\n", e.what());
+    }
+    return status != 0 ? status : 1;
+  };
   if (!std::filesystem::exists(c.out_dir + "/controller.csv") ||
       !std::filesystem::exists(c.out_dir + "/plant.csv")) {
-    std::fprintf(err, "hil-run: no logs to join in %s\n", c.out_dir.c_str());
-    return status != 0 ? status : 1;
+    return fail_unjudged("no logs to join in " + c.out_dir);
   }
+  verdict::Verdict v;
   try {
     nlohmann::ordered_json extra;
     extra["mode"] = to_string(c.mode);
     extra["iface"] = c.iface;
     extra["fd"] = c.fd;
-    extra["plant_exit"] = plant_code;
-    extra["controller_exit"] = controller_code;
+    extra["plant_exit"] = end.plant_code;
+    extra["controller_exit"] = end.controller_code;
+    // The plant's last step (+ one period): the failsafe the controller trips after it, when
+    // the IMU stops, is not one of the run (verdict::bus_facts).
+    if (const auto tick =
+            number_cell<std::int64_t>(last_plant_cell(c.out_dir + "/plant.csv", 2))) {
+      extra["plant_end_ns"] =
+          *tick + static_cast<std::int64_t>(std::llround(scenario.control_period_s() * 1e9));
+    }
     const RunFiles r = join_run_dir(c.out_dir, scenario, c.fd, extra);
     if (!c.quiet) {
       std::fprintf(out, "%s%s", tail_lines(plant_log, 1).c_str(),
@@ -174,14 +382,25 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
       std::fprintf(out, "joined %zu rows (%llu samples unmatched)\n", r.join.rows.size(),
                    static_cast<unsigned long long>(r.join.unmatched));
       std::fputs(sim::metrics_summary(r.metrics).c_str(), out);
-      std::fprintf(out, "wrote %s/{log.csv,metrics.json,plant.csv,controller.csv,*-summary.json}\n",
-                   c.out_dir.c_str());
     }
+    v = judge_run(c, scenario, end, out);
   } catch (const std::exception& e) {
-    std::fprintf(err, "hil-run: error: joining the logs: %s\n", e.what());
+    return fail_unjudged(std::string("joining the logs: ") + e.what());
+  }
+  write_report(c, out, err);
+  if (!c.quiet) {
+    std::fprintf(out,
+                 "wrote %s/{log.csv,metrics.json,junit.xml,plant.csv,controller.csv,"
+                 "*-summary.json%s}\n",
+                 c.out_dir.c_str(), c.report ? ",report.html" : "");
+  }
+  if (status != 0) return status;
+  if (!v.completed) {
+    std::fprintf(err, "hil-run: the run did not complete: %s\n",
+                 v.results.front().message.c_str());
     return 1;
   }
-  return status;
+  return v.ok() ? 0 : static_cast<int>(ExitStatus::criteria_failed);
 }
 
 }  // namespace adrc::hil

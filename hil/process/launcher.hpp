@@ -7,8 +7,13 @@
 //   plant.csv, plant-summary.json, plant.log              from hil-plant
 //   controller.csv, controller-summary.json, controller.log  from hil-controller
 //   log.csv, metrics.json        the two logs joined (hil/log/run_join.hpp) in hil-sim's format,
-//   and
-//                                the metrics computed from it by sim's code
+//                                the metrics computed from it by sim's code, the bus metrics and
+//                                the verdict of the scenario's `expect:` (verdict/run_dir.hpp)
+//   junit.xml                    the verdict as JUnit XML (an <error> when the run failed)
+//   report.html                  scripts/report.py (unless --no-report)
+// The run folder must be new or empty; --force empties it first. A run that did not complete
+// (a process failed, the timeout, a signal, no sample) is judged "incomplete": metrics.json says
+// so (verdict.status, verdict.completed) and junit.xml carries the failure.
 // SIGINT / SIGTERM to the launcher stop both processes the same way. Not RT-safe.
 #pragma once
 
@@ -43,11 +48,16 @@ struct LaunchConfig {
   std::optional<int> vehicle_id;
   std::optional<std::uint32_t> telemetry_decimation;
   double timeout_s = 0.0;  // for the plant to finish; 0: automatic from the duration and mode
+  bool force = false;      // empty a non-empty out_dir (else refused)
+  bool report = true;      // write report.html
+  bool progress = true;    // a progress line on a terminal (never with quiet)
   bool quiet = false;
 };
 
-// Exit status: 0 run done and both processes ended well; 1 a process failed (the message and its
-// log's last lines are printed); 2 a bad scenario or option; 130 interrupted by a signal.
+// Exit status: 0 run done, both processes ended well and every criterion passed; 1 a process
+// failed or the run did not complete (the message and its log's last lines are printed); 2 a bad
+// scenario or option, or a non-empty run folder without force; 3 the run completed and a
+// criterion failed; 130 interrupted by a signal.
 int launch(const LaunchConfig& config, std::FILE* out, std::FILE* err);
 
 }  // namespace adrc::hil

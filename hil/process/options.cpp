@@ -1,6 +1,8 @@
 #include "hil/process/options.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <map>
 
@@ -22,6 +24,19 @@ CLI::Option* add_actuation_option(CLI::App& app, std::optional<control::Actuatio
       .add_option("--actuation", actuation, "override the scenario's actuation: esc or torque")
       ->transform(CLI::CheckedTransformer(std::map<std::string, control::ActuationKind>{
           {"esc", control::ActuationKind::esc}, {"torque", control::ActuationKind::torque}}));
+}
+
+CLI::Validator positive_seconds() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0' || !std::isfinite(v) || !(v > 0.0)) {
+          return "'" + text + "' is not a number of seconds > 0";
+        }
+        return "";
+      },
+      "SECONDS > 0");
 }
 
 void add_process_options(CLI::App& app, ProcessOptions& o, const ProgramTraits& t) {

@@ -24,6 +24,7 @@ enum class ExitStatus : int {
   failure = 1,       // a run-time failure: bus, files, DDS
   usage = 2,         // bad options or scenario: nothing was started
   run_failed = 3,    // the run itself failed (hil-plant: no controller, a sample left unanswered)
+  criteria_failed = 3,  // hil-run: the run completed and a criterion failed (as hil-sim's 3)
   interrupted = 130  // hil-run: stopped by SIGINT / SIGTERM before the end
 };
 
@@ -58,6 +59,9 @@ struct ProgramTraits {
 // --mode realtime|lockstep and --actuation esc|torque, as every HIL program spells them.
 CLI::Option* add_mode_option(CLI::App& app, RunMode& mode, const std::string& help);
 CLI::Option* add_actuation_option(CLI::App& app, std::optional<control::ActuationKind>& actuation);
+
+// A CLI11 check for a duration option: a finite number of seconds > 0 (rejects -5, 0, nan, inf).
+CLI::Validator positive_seconds();
 
 // Adds the shared options to `app`, writing into `o` (o.node_id gets the default). Not RT-safe.
 void add_process_options(CLI::App& app, ProcessOptions& o, const ProgramTraits& traits);

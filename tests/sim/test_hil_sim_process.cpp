@@ -54,7 +54,7 @@ TEST(HilSimProcess, MissingOrUnknownArgumentsFail) {
   for (const std::string& args :
        std::vector<std::string>{"", test::scenario_file("paper"), "--bogus x --out /tmp/x"}) {
     const ProcessResult r = run(kHilSim + " " + args);
-    EXPECT_NE(r.status, 0) << args << "\n" << r.out;
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out;  // as documented, not CLI11's 105/106/109
   }
 }
 
@@ -226,6 +226,19 @@ TEST(HilSimVerdict, ARunThatFailsLeavesAnErrorNotAStaleResult) {
   EXPECT_FALSE(std::filesystem::exists(dir / "metrics.json"));
   EXPECT_FALSE(std::filesystem::exists(dir / "report.html"));
   EXPECT_THAT(check_junit(dir / "junit.xml"), HasSubstr("tests=1 failures=0 errors=1"));
+}
+
+// Issue 12, 4: duration_s 1e-9 ran 0 steps and exited 0.
+TEST(HilSimVerdict, ARunOfNoStepIsIncompleteAndExitsOne) {
+  const test::ScratchDir dir("verdict-no-step");
+  const ProcessResult r = run(
+      hil_sim(test::scenario_file("paper"), dir / "run", "--set duration_s=1e-9 --set settle_time_s=0"));
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("did not complete"));
+  const auto j = nlohmann::json::parse(test::read_file(dir / "run" / "metrics.json"));
+  EXPECT_EQ(j["verdict"]["status"], "incomplete");
+  EXPECT_EQ(j["verdict"]["completed"], false);
+  EXPECT_THAT(check_junit(dir / "run" / "junit.xml"), HasSubstr("errors=1"));
 }
 
 TEST(HilSimVerdict, BadCriteriaAreRejectedBeforeTheRunWithExitTwo) {

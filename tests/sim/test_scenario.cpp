@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <string>
 #include <variant>
 
@@ -328,6 +329,12 @@ INSTANTIATE_TEST_SUITE_P(
             "controller.eso.bandwidth_rad_s", "not both", 4},
         // missing required
         BadFile{"no duration", "name: bad\n", "missing required key 'duration_s'", "", 1},
+        // issue 12, 7: a typo of a required key is named beside the missing one
+        BadFile{"typo of a required key", "name: bad\nduraton_s: 2\n",
+                "missing required key 'duration_s'",
+                "unknown key 'duraton_s' (did you mean 'duration_s'?)", 2},
+        BadFile{"typo of an optional key", "name: bad\nduration_s: 2\nsettle_tme_s: 1\n",
+                "unknown key 'settle_tme_s' (did you mean 'settle_time_s'?)", "allowed here", 3},
         BadFile{"incomplete law", kLawMissing.c_str(), "controller.law",
                 "missing required key 'lambda_Nm_s_rad'", 4},
         BadFile{"cable without length",
@@ -366,6 +373,26 @@ INSTANTIATE_TEST_SUITE_P(
       }
       return name;
     });
+
+// Issue 12, 7: a folder or a device as the scenario: bounded reading, a message that says why.
+TEST(Scenario, AFolderADeviceOrAHugeFileIsRejectedWithoutReadingItAll) {
+  const auto message = [](const std::string& path) {
+    try {
+      load_scenario(path);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_THAT(message("/tmp"), HasSubstr("/tmp: is a folder, not a scenario file"));
+  EXPECT_THAT(message("/dev/zero"), HasSubstr("/dev/zero: is larger than 1 MiB"));
+  const std::string nul = ::testing::TempDir() + "/nul.yaml";
+  {
+    std::ofstream out(nul, std::ios::binary);
+    out << "name: x\nduration_s: 2\n" << '\0';
+  }
+  EXPECT_THAT(message(nul), HasSubstr("contains NUL bytes"));
+}
 
 TEST(Scenario, MissingFileIsAnError) {
   try {
@@ -411,6 +438,21 @@ TEST(Scenario, BadOverridesAreRejectedWithTheirText) {
       EXPECT_THAT(e.what(), HasSubstr(std::string("--set '") + o + "'")) << o;
     }
   }
+  // Issue 12, 7: a negative index, an index past the end, an index into a map: what is wrong.
+  const auto message = [&file](const std::string& o) {
+    try {
+      load_scenario(file, {o});
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_THAT(message("disturbances[-1].eq12.scale=2"),
+              HasSubstr("bad index '[-1]': an index is a number from 0"));
+  EXPECT_THAT(message("disturbances[x].eq12.scale=2"), HasSubstr("bad index '[x]'"));
+  EXPECT_THAT(message("disturbances[9].eq12.scale=2"),
+              HasSubstr("index [9] is past the end: 'disturbances' has "));
+  EXPECT_THAT(message("controller[0]=1"), HasSubstr("'controller' is not a sequence"));
   // A well-formed override with a bad value is reported like a bad file, with the override named.
   try {
     load_scenario(file, {"duration_s=-2"});

@@ -331,6 +331,21 @@ TEST(Junit, OneSuiteOneCasePerCriterionFailuresWithValueAndThreshold) {
                              "type=\"threshold\">"));
   EXPECT_THAT(xml, HasSubstr("<skipped message=\"not applicable: an offline run has no bus"));
   EXPECT_THAT(xml, HasSubstr("<property name=\"seed\" value=\"1\"/>"));
+  // A run that did not complete: "run completed" is an <error>, the criteria still shown.
+  RunFacts short_facts = offline(metrics_with(Json::array({0.01, 0.0, 0.0})));
+  short_facts.steps_done = short_facts.steps_expected / 2;
+  const std::string incomplete = junit_xml(evaluate(c, short_facts), s);
+  EXPECT_THAT(incomplete, HasSubstr("errors=\"1\""));
+  EXPECT_THAT(incomplete, HasSubstr("<error message=\"run incomplete: "));
+  EXPECT_THAT(incomplete, HasSubstr("type=\"incomplete\""));
+  // A run of no step (duration shorter than a control period) never completes (issue 12, 4).
+  RunFacts no_step = offline(metrics_with(Json::array({0.01, 0.0, 0.0})));
+  no_step.steps_expected = 0;
+  no_step.steps_done = 0;
+  const Verdict none = evaluate(c, no_step);
+  EXPECT_FALSE(none.completed);
+  EXPECT_STREQ(none.status(), "incomplete");
+  EXPECT_THAT(none.results[0].message, HasSubstr("no step ran"));
   const std::string error = junit_error_xml(s, "bad\x01 thing");
   EXPECT_THAT(error, HasSubstr("errors=\"1\""));
   EXPECT_THAT(error, HasSubstr("<error message=\"bad thing\" type=\"error\"/>"));

@@ -7,6 +7,7 @@
 //             loop after its warm-up, no failsafe.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -113,8 +114,17 @@ TEST_F(HilRun, LockstepPaperMeetsTheOfflineThresholdsAndMatchesHilSimWithinTheWi
                   dir / "hil-run.log", std::chrono::seconds(900)),
               0)
         << test::read_text(dir / "hil-run.log");
-    // then it meets the thresholds of the offline test (tests/sim/test_simulation.cpp),
+    // then it judged itself (issue 13): every claim of paper.yaml passed, in metrics.json and
+    // junit.xml,
     const Json m = read_json(dir / "hil" / "metrics.json");
+    EXPECT_EQ(m["verdict"]["status"].get<std::string>(), "pass") << m["verdict"].dump(1);
+    EXPECT_EQ(m["verdict"]["run_kind"].get<std::string>(), "bus");
+    EXPECT_EQ(m["bus_metrics"]["failsafes"].get<int>(), 0) << m["bus_metrics"].dump();
+    const std::string junit = test::read_text(dir / "hil" / "junit.xml");
+    EXPECT_NE(junit.find("<testsuite name=\"hil-run paper\""), std::string::npos) << junit;
+    EXPECT_NE(junit.find("failures=\"0\" errors=\"0\""), std::string::npos) << junit;
+    EXPECT_NE(junit.find("classname=\"paper.bus\""), std::string::npos) << junit;
+    // it meets the thresholds of the offline test (tests/sim/test_simulation.cpp),
     const Json& mm = m["metrics"];
     EXPECT_EQ(m["hil"]["samples_unmatched"].get<int>(), 0);
     EXPECT_EQ(mm["samples_after_settle"].get<int>(), fd ? 5000 : 25000);
@@ -176,12 +186,17 @@ void expect_realtime_run(const std::string& iface, const std::string& actuation)
     more.push_back("--set");
     more.push_back(s);
   }
-  ASSERT_EQ(run(launcher(test::scenario_file("paper"), iface, dir / "run", more),
-                dir / "hil-run.log", std::chrono::seconds(300)),
-            0)
-      << test::read_text(dir / "hil-run.log");
+  // The paper's claims at 1 kHz are not this test's subject at 250 Hz in User-Mode Linux (lost
+  // samples, the attitude bound): the run completes (0, or 3 when a claim fails), and it converges.
+  more.push_back("--no-report");
+  const int code = run(launcher(test::scenario_file("paper"), iface, dir / "run", more),
+                       dir / "hil-run.log", std::chrono::seconds(300));
+  ASSERT_TRUE(code == 0 || code == 3) << code << "\n" << test::read_text(dir / "hil-run.log");
   const Json m = read_json(dir / "run" / "metrics.json");
+  EXPECT_TRUE(m["verdict"]["completed"].get<bool>()) << m["verdict"].dump(1);
   const Json& mm = m["metrics"];
+  // The failsafe the controller trips when the IMU stops at the plant's end is not the run's.
+  EXPECT_EQ(m["bus_metrics"]["failsafes"].get<int>(), 0) << m["bus_metrics"].dump();
   // The attitude converges: max |q~_v| <= 0.1 after 5 s (the scenario's settle_time_s).
   EXPECT_DOUBLE_EQ(mm["settle_time_s"].get<double>(), 5.0);
   // At least half the samples of the 15 s after settling were used: User-Mode Linux overruns
@@ -222,7 +237,8 @@ TEST_F(HilRun, ScriptsHilRunsTheLauncherOfTheBuildTree) {
   const test::ScratchDir dir("script");
   ASSERT_EQ(run({"/usr/bin/env", std::string("ADRC_BUILD_DIR=") + ADRC_BINARY_DIR, "bash",
                  test::source_dir() + "/scripts/hil", test::scenario_file("paper"), "--can", iface_,
-                 "--mode", "lockstep", "--out", (dir / "run").string(), "--set", "duration_s=6"},
+                 "--mode", "lockstep", "--out", (dir / "run").string(), "--set", "duration_s=6",
+                 "--set", "expect=[]", "--no-report"},
                 dir / "script.log", std::chrono::seconds(300)),
             0)
       << test::read_text(dir / "script.log");
@@ -230,6 +246,50 @@ TEST_F(HilRun, ScriptsHilRunsTheLauncherOfTheBuildTree) {
   EXPECT_EQ(m["hil"]["rows"].get<int>(), 6000);
   EXPECT_EQ(m["hil"]["mode"].get<std::string>(), "lockstep");
   EXPECT_NE(test::read_text(dir / "script.log").find("max |q~_v|"), std::string::npos);
+}
+
+// Issue 13: a criterion the run cannot meet: status 3 (ran, criteria failed), the value and the
+// threshold in junit.xml and in the printed table.
+TEST_F(HilRun, AnImpossibleCriterionExitsThreeWithTheValueAndThresholdInJunit) {
+  const test::ScratchDir dir("impossible");
+  const int code = run(launcher(test::scenario_file("paper"), iface_, dir / "run",
+                                {"--mode", "lockstep", "--set", "duration_s=2", "--set",
+                                 "settle_time_s=0", "--no-report", "--set",
+                                 "expect=[{name: impossible, metric: q_err_v.max, max: 1e-9}]"}),
+                       dir / "hil-run.log", std::chrono::seconds(300));
+  const std::string log = test::read_text(dir / "hil-run.log");
+  ASSERT_EQ(code, 3) << log;
+  const Json m = read_json(dir / "run" / "metrics.json");
+  EXPECT_EQ(m["verdict"]["status"].get<std::string>(), "fail");
+  EXPECT_TRUE(m["verdict"]["completed"].get<bool>());
+  double worst = 0.0;
+  for (const Json& v : m["metrics"]["q_err_v"]["max"]) worst = std::max(worst, v.get<double>());
+  char value[32];
+  std::snprintf(value, sizeof value, "%.6g", worst);
+  const std::string junit = test::read_text(dir / "run" / "junit.xml");
+  EXPECT_NE(junit.find(std::string("<failure message=\"q_err_v.max = ") + value),
+            std::string::npos)
+      << value << "\n" << junit;
+  EXPECT_NE(junit.find("&gt; max 1e-09"), std::string::npos) << junit;
+  EXPECT_NE(log.find("impossible"), std::string::npos) << log;
+}
+
+// Issue 12, 4: a run stopped by --timeout is incomplete in metrics.json and junit.xml, status 1.
+TEST_F(HilRun, ATimedOutRunIsMarkedIncompleteAndFails) {
+  const test::ScratchDir dir("timeout");
+  const int code = run(launcher(test::scenario_file("paper"), iface_, dir / "run",
+                                {"--mode", "lockstep", "--set", "duration_s=30", "--timeout", "2",
+                                 "--no-report"}),
+                       dir / "hil-run.log", std::chrono::seconds(120));
+  const std::string log = test::read_text(dir / "hil-run.log");
+  EXPECT_EQ(code, 1) << log;
+  EXPECT_NE(log.find("did not finish within 2 s"), std::string::npos) << log;
+  const Json m = read_json(dir / "run" / "metrics.json");
+  EXPECT_FALSE(m["verdict"]["completed"].get<bool>()) << m.dump(1);
+  EXPECT_NE(m["verdict"]["status"].get<std::string>(), "pass");
+  const std::string junit = test::read_text(dir / "run" / "junit.xml");
+  EXPECT_NE(junit.find("<error"), std::string::npos) << junit;
+  EXPECT_NE(junit.find("errors=\"1\""), std::string::npos) << junit;
 }
 
 TEST_F(HilRun, RealtimeTorqueTwentySecondsConverges) {

@@ -247,5 +247,22 @@ TEST(Failsafe, RejectsEachBadFieldNamingIt) {
   }
 }
 
+// Issue 12, 7: a timeout decided at the clock's 7.318 s, then a sample whose kernel receive stamp
+// (7.240 s) is older, read after it: the log said "failsafe 7.318, re-arming 7.240".
+TEST(Failsafe, EventTimesNeverGoBackwardsWhenASampleStampIsOlderThanTheTimeout) {
+  Failsafe f(config(20, 5, 2, 0), 0);
+  std::int64_t t = feed(f, 10, true, 0);  // armed
+  ASSERT_TRUE(f.armed());
+  const std::int64_t timeout_at = t + 78 * kPeriod;
+  ASSERT_TRUE(f.on_idle(timeout_at));
+  f.on_sample(true, timeout_at - 2 * kPeriod);  // received before, read after the decision
+  f.on_sample(true, timeout_at + kPeriod);
+  ASSERT_GE(f.event_count(), 3u);
+  for (std::size_t i = 1; i < f.event_count(); ++i) {
+    EXPECT_GE(f.event(i).time_ns, f.event(i - 1).time_ns) << i;
+  }
+  EXPECT_EQ(f.event(f.event_count() - 2).to, ArmState::rearming);
+}
+
 }  // namespace
 }  // namespace adrc::hil
