@@ -9,7 +9,6 @@
 
 #include "apps/cli_parse.hpp"
 #include "commands.hpp"
-#include "dds/stop_signal.hpp"
 
 namespace {
 
@@ -77,7 +76,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
 
   ADRC_CLI_PARSE(app, argc, argv);
-  adrc::dds::install_stop_handler();
+  adrc::rt::StopSignals stop;  // before any thread (DDS starts its own)
   try {
     if (echo_cmd->parsed()) {
       if (!topics.empty()) {
@@ -89,10 +88,10 @@ int main(int argc, char** argv) {
         echo.status = has("status");
         echo.reference = has("reference");
       }
-      return adrc::tools::run_echo(echo);
+      return adrc::tools::run_echo(echo, stop);
     }
-    if (record_cmd->parsed()) return adrc::tools::run_record(record);
-    return adrc::tools::run_stats(stats);
+    if (record_cmd->parsed()) return adrc::tools::run_record(record, stop);
+    return adrc::tools::run_stats(stats, stop);
   } catch (const std::invalid_argument& e) {
     std::cerr << "hil-telemetry: " << e.what() << "\n";
     return 2;
