@@ -7,6 +7,7 @@
 #include <exception>
 #include <iostream>
 
+#include "apps/cli_parse.hpp"
 #include "commands.hpp"
 
 namespace {
@@ -74,7 +75,7 @@ int main(int argc, char** argv) {
                    "(discovery delays the first samples)")
       ->check(CLI::NonNegativeNumber);
 
-  CLI11_PARSE(app, argc, argv);
+  ADRC_CLI_PARSE(app, argc, argv);
   adrc::rt::StopSignals stop;  // before any thread (DDS starts its own)
   try {
     if (echo_cmd->parsed()) {

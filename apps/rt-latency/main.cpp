@@ -19,6 +19,7 @@
 #include <optional>
 #include <string>
 
+#include "apps/cli_parse.hpp"
 #include "rt/clock.hpp"
 #include "rt/deadline.hpp"
 #include "rt/loop_stats.hpp"
@@ -158,7 +159,7 @@ int main(int argc, char** argv) {
   app.add_flag("--require-rt", o.require_rt,
                "exit with status 2 if any real-time setting was refused");
   app.add_option("--samples", o.samples_path, "write every wake-up latency [ns] to this file");
-  CLI11_PARSE(app, argc, argv);
+  ADRC_CLI_PARSE(app, argc, argv);
 
   adrc::rt::StopSignals stop_signals;  // before any thread: SIGINT/SIGTERM/SIGHUP only through it
   try {
