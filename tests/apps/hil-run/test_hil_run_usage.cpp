@@ -74,7 +74,7 @@ TEST(HilRunUsage, ANonEmptyRunFolderIsRefusedUnlessForced) {
   std::filesystem::create_directories(dir / "old");
   { std::ofstream(dir / "old" / "controller.csv") << "stale\n"; }
   EXPECT_EQ(run({HIL_RUN_EXE, test::scenario_file("paper"), "--can", "nosuchcan0", "--out",
-                 (dir / "old").string(), "--set", "duration_s=2"},
+                 (dir / "old").string(), "--set", "duration_s=6"},
                 dir / "refused.log"),
             2);
   const std::string refused = test::read_text(dir / "refused.log");
@@ -83,7 +83,7 @@ TEST(HilRunUsage, ANonEmptyRunFolderIsRefusedUnlessForced) {
   EXPECT_EQ(test::read_text(dir / "old" / "controller.csv"), "stale\n");
   // With --force the folder is emptied first: the stale log is gone whatever the run does.
   EXPECT_EQ(run({HIL_RUN_EXE, test::scenario_file("paper"), "--can", "nosuchcan0", "--out",
-                 (dir / "old").string(), "--set", "duration_s=2", "--force"},
+                 (dir / "old").string(), "--set", "duration_s=6", "--force"},
                 dir / "forced.log"),
             1);
   const std::filesystem::path old_log = dir / "old" / "controller.csv";
