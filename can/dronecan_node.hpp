@@ -37,6 +37,22 @@ namespace adrc::can {
 inline constexpr std::uint8_t kDefaultToolNodeId = 127;
 inline constexpr std::uint8_t kToolNodeStatusPriority = 24;
 
+// Kernel filters for a node's socket (DronecanNodeOptions::filters). Message IDs:
+// priority[28:24] data_type_id[23:8] service_not_message[7]=0 source[6:0]; anonymous ones carry
+// only the type ID's two low bits [9:8] (with a discriminator above) and source 0; service IDs
+// have bit 7 set. Pure.
+inline Filter dronecan_message_filter(std::uint16_t data_type_id) noexcept {
+  return Filter{static_cast<std::uint32_t>(data_type_id) << 8, 0x00FFFF80u,
+                Filter::Format::extended, false};
+}
+inline Filter dronecan_anonymous_filter(std::uint16_t data_type_id) noexcept {
+  return Filter{(static_cast<std::uint32_t>(data_type_id) & 0x3u) << 8, 0x000003FFu,
+                Filter::Format::extended, false};
+}
+inline Filter dronecan_service_filter() noexcept {
+  return Filter{0x80u, 0x80u, Filter::Format::extended, false};
+}
+
 struct DronecanNodeOptions {
   std::string iface;
   // Kernel filters of the node's socket (OR-ed; empty: every frame). A node next to a busy
@@ -68,9 +84,9 @@ struct DronecanNodeOptions {
 struct DronecanNodeCounters {
   std::uint64_t frames_received = 0;
   std::uint64_t frames_sent = 0;
-  std::uint64_t send_failures = 0;   // frames the socket refused or dropped
+  std::uint64_t send_failures = 0;  // frames the socket refused or dropped
   std::uint64_t node_statuses_sent = 0;
-  std::uint64_t id_conflicts = 0;    // NodeStatus from another node with this node's ID
+  std::uint64_t id_conflicts = 0;  // NodeStatus from another node with this node's ID
   std::uint64_t error_frames = 0;
 };
 
@@ -161,13 +177,13 @@ class DronecanNode {
                          if (st == dronecan::DecodeStatus::ok) {
                            result.response = r;
                          } else {
-                           result.error = std::string("malformed response (") +
-                                          dronecan::to_string(st) + ")";
+                           result.error =
+                               std::string("malformed response (") + dronecan::to_string(st) + ")";
                          }
                        });
     if (h < 0) {
-      result.error = node_id_ == 0 ? "an anonymous node cannot call services"
-                                   : "no free service call slot";
+      result.error =
+          node_id_ == 0 ? "an anonymous node cannot call services" : "no free service call slot";
       return result;
     }
     (void)spin_until([&] { return finished; }, call_budget_us());
@@ -181,6 +197,9 @@ class DronecanNode {
   const dronecan::ServiceClientCounters* client_counters() const noexcept;
   const DronecanNodeOptions& options() const noexcept { return options_; }
   const std::string& iface() const noexcept { return options_.iface; }
+  // The socket's descriptor, for a poll() over several nodes (then spin_once(0) on the readable
+  // ones). Ownership stays here.
+  int native_handle() const noexcept { return socket_.native_handle(); }
 
  private:
   void handle(const dronecan::RxTransfer& t);

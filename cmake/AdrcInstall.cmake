@@ -20,7 +20,7 @@ set(ADRC_INSTALL_CMAKE ${CMAKE_INSTALL_LIBDIR}/cmake/adrc_hil)
 set(ADRC_INSTALL_DOC ${CMAKE_INSTALL_DATAROOTDIR}/doc/adrc-hil)
 
 # Programs: every folder of apps/ (a program is one folder there) and the fault injector when built.
-set(_adrc_programs hil-campaign hil-can hil-controller hil-plant hil-reference hil-run hil-sim
+set(_adrc_programs hil-campaign hil-can hil-controller hil-esc hil-plant hil-reference hil-run hil-sim
                    hil-telemetry hil-verdict rt-latency hil-fault)
 foreach(_p IN LISTS _adrc_programs)
   if(TARGET ${_p})

@@ -4,11 +4,14 @@
 #                             signals, options, scenario -> node configurations)
 #   hil/bridge   hil_bridge   the DDS threads of a process (Cyclone DDS)
 #   hil/log      hil_log      CSV logs, the log thread, JSON summaries, the run join (files, JSON)
+#   hil/esc      hil_esc      emulated DroneCAN ESC nodes on a bus (hil-esc): next to hil/loop,
+#                             on hil/node's ESC logic and the SocketCAN adapter
 #   hil/loop     hil_loop     the RT loops and the bus glue (SocketCAN, clocks, threads)
 #   hil/node     hil_node     the node logic: frames in, frames and records out (pure: no sockets,
 #                             DDS, files or JSON)
 # docs/architecture.md and docs/hil.md.
 add_subdirectory(node)
+add_subdirectory(esc)
 add_subdirectory(loop)
 add_subdirectory(log)
 add_subdirectory(bridge)

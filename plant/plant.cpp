@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "control/attitude_error.hpp"
+#include "plant/motor.hpp"
 #include "plant/time_grid.hpp"
 #include "plant/validate.hpp"
 
@@ -279,8 +280,8 @@ void Plant::model_torque(std::size_t i, const StateVector& x) noexcept {
     for (int i = 0; i < 4; ++i) {
       const double spin = v.geometry.spin[static_cast<std::size_t>(i)];
       const double speed = std::max(x(kMotor + i), 0.0);
-      const double accel =
-          (motor_target_rad_s_[static_cast<std::size_t>(i)] - x(kMotor + i)) / v.motor.tau_motor_s;
+      const double accel = motor_acceleration_rad_s2(
+          x(kMotor + i), motor_target_rad_s_[static_cast<std::size_t>(i)], v.motor);
       dx(kMotor + i) = accel;
       f(i) = control::motor_thrust_from_speed(speed, v.motor);
       rotor_momentum += spin * v.rotor_inertia_kgm2 * speed;
@@ -462,11 +463,10 @@ std::optional<EscStatusSample> Plant::poll_esc_status() noexcept {
   const std::int64_t k = grid_index(state_.t_s, 1.0 / rate_hz);
   if (k < next_esc_status_k_) return std::nullopt;
   next_esc_status_k_ = k + 1;
-  constexpr double kRadPerSPerRpm = 2.0 * 3.14159265358979323846 / 60.0;
   EscStatusSample s;
   s.t_s = state_.t_s;
   for (std::size_t i = 0; i < 4; ++i) {
-    s.speed_rad_s[i] = std::round(state_.motor_speed_rad_s[i] / kRadPerSPerRpm) * kRadPerSPerRpm;
+    s.speed_rad_s[i] = rad_s_from_rpm(rpm_from_rad_s(state_.motor_speed_rad_s[i]));
   }
   return s;
 }

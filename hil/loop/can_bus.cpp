@@ -12,12 +12,6 @@ namespace adrc::hil {
 namespace bench = can::bench;
 namespace dc = can::dronecan;
 
-can::Filter dronecan_message_filter(std::uint16_t data_type_id) noexcept {
-  // Message IDs: priority[28:24] data_type_id[23:8] service_not_message[7]=0 source[6:0].
-  return can::Filter{static_cast<std::uint32_t>(data_type_id) << 8, 0x00FFFF80u,
-                     can::Filter::Format::extended, false};
-}
-
 can::Options bus_options(BusRole role, bool fd) {
   can::Options o;
   o.fd = fd;

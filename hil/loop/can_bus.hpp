@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <string>
 
+#include "can/dronecan_node.hpp"
 #include "can/socketcan.hpp"
 #include "hil/node/frame_io.hpp"
 
@@ -28,8 +29,8 @@ enum class BusRole : std::uint8_t { controller, plant };
 // The socket options of a role: its filters, CAN FD on or off, kernel timestamps. Pure.
 can::Options bus_options(BusRole role, bool fd);
 
-// The 29-bit filter passing one DroneCAN message type from any source node. Pure.
-can::Filter dronecan_message_filter(std::uint16_t data_type_id) noexcept;
+// The 29-bit filter passing one DroneCAN message type from any source node (can/dronecan_node.hpp).
+using can::dronecan_message_filter;
 
 struct BusTxCounters {
   std::uint64_t sent = 0;

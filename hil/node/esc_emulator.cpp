@@ -1,9 +1,11 @@
 #include "hil/node/esc_emulator.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "common/config_error.hpp"
 #include "control/mixer.hpp"
+#include "plant/motor.hpp"
 
 namespace adrc::hil {
 
@@ -65,6 +67,25 @@ std::array<int, kMaxEscs> EscBank::output(std::int64_t now_ns) noexcept {
 bool EscBank::any_armed() const noexcept {
   return std::any_of(escs_.begin(), escs_.begin() + static_cast<std::ptrdiff_t>(config_.count),
                      [](const EscState& e) { return e.armed; });
+}
+
+can::dronecan::EscStatus esc_status_report(const EscReport& r,
+                                           const control::MotorParams& motor) noexcept {
+  constexpr double kTemperature_K = 300.0;
+  constexpr double kMotorEfficiency = 0.5;  // shaft power / electrical power
+  const double w = r.speed_rad_s;
+  const double shaft_W = motor.k_m_Nm_per_rad2s2 * w * w * std::abs(w);
+  can::dronecan::EscStatus st;
+  st.error_count = r.error_count;
+  st.voltage = static_cast<float>(r.battery_voltage_V);
+  st.current = static_cast<float>(shaft_W / (kMotorEfficiency * r.battery_voltage_V));
+  st.temperature = static_cast<float>(kTemperature_K);
+  st.rpm = plant::rpm_from_rad_s(w);
+  st.power_rating_pct = static_cast<std::uint8_t>(
+      std::lround(100.0 * std::clamp(r.applied_raw, 0, control::kEscRawMax) /
+                  static_cast<double>(control::kEscRawMax)));
+  st.esc_index = r.esc_index;
+  return st;
 }
 
 }  // namespace adrc::hil

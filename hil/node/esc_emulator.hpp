@@ -16,6 +16,7 @@
 #include <cstdint>
 
 #include "can/dronecan/messages.hpp"
+#include "control/vehicle.hpp"
 
 namespace adrc::hil {
 
@@ -62,5 +63,19 @@ class EscBank {
   EscConfig config_;
   std::array<EscState, kMaxEscs> escs_{};
 };
+
+// What an emulated ESC reports (uavcan.equipment.esc.Status), one formula for hil-plant's ESCs
+// and hil-esc's: rpm the motor speed in whole rpm (plant/motor.hpp), voltage the battery's,
+// current the shaft power k_m |w|^3 over an efficiency of 0.5 at that voltage, temperature
+// 300 K, power_rating_pct the applied command in % of 8191. Pure, RT-safe.
+struct EscReport {
+  double speed_rad_s = 0.0;
+  int applied_raw = 0;  // 0..8191
+  double battery_voltage_V = 4.0;
+  std::uint32_t error_count = 0;
+  std::uint8_t esc_index = 0;
+};
+can::dronecan::EscStatus esc_status_report(const EscReport& r,
+                                           const control::MotorParams& motor) noexcept;
 
 }  // namespace adrc::hil

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <variant>
 
 #include "can/bench_frames.hpp"
@@ -18,8 +17,6 @@ namespace dc = can::dronecan;
 namespace {
 
 constexpr std::int64_t kNsPerS = 1'000'000'000;
-constexpr double kTemperature_K = 300.0;
-constexpr double kMotorEfficiency = 0.5;  // shaft power / electrical power, for esc.Status current
 
 control::ReferenceGeneratorParams reference_params(const PlantNodeConfig& c) {
   control::ReferenceGeneratorParams p;
@@ -218,17 +215,12 @@ void PlantNode::housekeeping(std::int64_t now_ns, TxBatch& tx) noexcept {
 }
 
 void PlantNode::send_esc_status(std::size_t esc, TxBatch& tx) noexcept {
-  const double w = plant_.state().motor_speed_rad_s[esc];
-  const double shaft_W = config_.plant.vehicle.motor.k_m_Nm_per_rad2s2 * w * w * std::abs(w);
-  dc::EscStatus st;
-  st.error_count = 0;
-  st.voltage = static_cast<float>(config_.battery_voltage_V);
-  st.current = static_cast<float>(shaft_W / (kMotorEfficiency * config_.battery_voltage_V));
-  st.temperature = static_cast<float>(kTemperature_K);
-  st.rpm = static_cast<std::int32_t>(std::lround(w * 60.0 / (2.0 * std::numbers::pi)));
-  st.power_rating_pct = static_cast<std::uint8_t>(
-      std::lround(100.0 * esc_applied_[esc] / static_cast<double>(control::kEscRawMax)));
-  st.esc_index = static_cast<std::uint8_t>(esc);
+  EscReport r;
+  r.speed_rad_s = plant_.state().motor_speed_rad_s[esc];
+  r.applied_raw = esc_applied_[esc];
+  r.battery_voltage_V = config_.battery_voltage_V;
+  r.esc_index = static_cast<std::uint8_t>(esc);
+  const dc::EscStatus st = esc_status_report(r, config_.plant.vehicle.motor);
   dronecan_.append_from(st, bench::kEscStatusPriority,
                         static_cast<std::uint8_t>(config_.esc_node_id_base + esc), tx);
   ++counters_.esc_status_sent;

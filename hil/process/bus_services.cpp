@@ -30,8 +30,7 @@ std::string seconds_text(double s) {
 std::vector<can::Filter> service_filters(std::uint8_t node_id) {
   using F = can::Filter;
   return {
-      F{std::uint32_t{dc::Allocation::kDataTypeId & 0x3u} << 8, 0x000003FFu, F::Format::extended,
-        false},
+      can::dronecan_anonymous_filter(dc::Allocation::kDataTypeId),
       dronecan_message_filter(dc::Allocation::kDataTypeId),
       dronecan_message_filter(dc::NodeStatus::kDataTypeId),
       dronecan_message_filter(dc::EscStatus::kDataTypeId),

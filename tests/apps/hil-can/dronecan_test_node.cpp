@@ -7,8 +7,12 @@
 //   dronecan_test_node IFACE --uid HEX32 [--node-id N] [--preferred N] [--state FILE]
 //                      [--name NAME] [--seed N]
 //
-// It prints one line per event on stdout for the tests: "allocated N", "ready N", "set NAME=V",
+// It prints one line per event on stdout for the tests: "allocated N", "ready N", "set NAME",
 // "saved", "erased", "restarting".
+//
+// Its parameter server is hil-esc's (can/param_server.hpp); hil-esc (hil/esc/) is the full ESC
+// emulator. This node stays for the hil-can tests: parameters of every type (real, boolean,
+// string), rpm following the command at once (10000 rpm at 8191), a reboot by re-executing.
 #include <unistd.h>
 
 #include <charconv>
@@ -16,17 +20,16 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "can/dronecan/node_id_allocatee.hpp"
 #include "can/dronecan/param.hpp"
 #include "can/dronecan_node.hpp"
+#include "can/param_server.hpp"
 
 namespace dc = adrc::can::dronecan;
 using Value = dc::param::Value;
@@ -37,13 +40,6 @@ volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int) {
   g_stop = 1;
 }
-
-struct Param {
-  std::string name;
-  Value value;
-  Value default_value;
-  std::optional<double> min, max;
-};
 
 struct Options {
   std::string iface;
@@ -57,15 +53,24 @@ struct Options {
 
 class TestEsc {
  public:
-  TestEsc(const Options& o, std::vector<char*> argv) : o_(o), argv_(std::move(argv)) {
-    params_ = {
-        {"ESC_INDEX", Value::integer(0), Value::integer(0), 0, 19},
-        {"CMD_TIMEOUT_MS", Value::integer(250), Value::integer(250), 50, 5000},
-        {"MOTOR_KV", Value::real(2300.0f), Value::real(2300.0f), 100, 10000},
-        {"REVERSE", Value::boolean(false), Value::boolean(false), {}, {}},
-        {"LABEL", *Value::string("test-esc"), *Value::string("test-esc"), {}, {}},
+  TestEsc(const Options& o, std::vector<char*> argv)
+      : o_(o),
+        argv_(std::move(argv)),
+        params_(
+            {
+                {"ESC_INDEX", Value::integer(0), Value::integer(0), 0, 19},
+                {"CMD_TIMEOUT_MS", Value::integer(250), Value::integer(250), 50, 5000},
+                {"MOTOR_KV", Value::real(2300.0f), Value::real(2300.0f), 100, 10000},
+                {"REVERSE", Value::boolean(false), Value::boolean(false), {}, {}},
+                {"LABEL", *Value::string("test-esc"), *Value::string("test-esc"), {}, {}},
+            },
+            o.state) {
+    for (const std::string& problem : params_.load()) say("state file: " + problem);
+    params_.on_set = [this](const adrc::can::ParamEntry& p) { say("set " + p.name); };
+    params_.on_opcode = [this](std::uint8_t opcode, bool ok) {
+      if (opcode == dc::ExecuteOpcode::kOpcodeSave) say(ok ? "saved" : "save failed");
+      if (opcode == dc::ExecuteOpcode::kOpcodeErase) say("erased");
     };
-    load();
     adrc::can::DronecanNodeOptions n;
     n.iface = o.iface;
     n.node_id = o.node_id;
@@ -76,8 +81,7 @@ class TestEsc {
     n.hardware_version.minor = 3;
     n.vendor_specific_status_code = 1234;
     node_ = std::make_unique<adrc::can::DronecanNode>(n);
-    node_->services().add<dc::GetSet>(&TestEsc::get_set, this);
-    node_->services().add<dc::ExecuteOpcode>(&TestEsc::execute_opcode, this);
+    params_.serve(*node_);
     node_->services().add<dc::RestartNode>(&TestEsc::restart, this);
     node_->on_transfer([this](const dc::RxTransfer& t) { on_transfer(t); });
     if (o.node_id == 0) {
@@ -121,10 +125,11 @@ class TestEsc {
       }
     } else if (!t.anonymous && t.data_type_id == dc::ArmingStatus::kDataTypeId) {
       dc::ArmingStatus a;
-      if (dc::decode(t.payload, a) == dc::DecodeStatus::ok) armed_ = a.status == dc::ArmingStatus::kFullyArmed;
+      if (dc::decode(t.payload, a) == dc::DecodeStatus::ok)
+        armed_ = a.status == dc::ArmingStatus::kFullyArmed;
     } else if (!t.anonymous && t.data_type_id == dc::RawCommand::kDataTypeId) {
       dc::RawCommand c;
-      const auto index = static_cast<std::size_t>(param("ESC_INDEX").value.integer_value);
+      const auto index = static_cast<std::size_t>(params_.integer("ESC_INDEX"));
       if (dc::decode(t.payload, c) == dc::DecodeStatus::ok && index < c.count) {
         command_ = c.cmd[index];
         command_at_ = t.timestamp_us;
@@ -133,7 +138,7 @@ class TestEsc {
   }
 
   void send_status(std::uint64_t now) {
-    const auto timeout_us = static_cast<std::uint64_t>(param("CMD_TIMEOUT_MS").value.integer_value) * 1000;
+    const auto timeout_us = static_cast<std::uint64_t>(params_.integer("CMD_TIMEOUT_MS")) * 1000;
     const bool fresh = now < command_at_ + timeout_us;
     const int cmd = armed_ && fresh ? std::max(command_, 0) : 0;
     dc::EscStatus s;
@@ -142,70 +147,8 @@ class TestEsc {
     s.temperature = 298.15f;
     s.rpm = static_cast<std::int32_t>(std::lround(10000.0 * cmd / 8191.0));
     s.power_rating_pct = static_cast<std::uint8_t>(100 * cmd / 8191);
-    s.esc_index = static_cast<std::uint8_t>(param("ESC_INDEX").value.integer_value);
+    s.esc_index = static_cast<std::uint8_t>(params_.integer("ESC_INDEX"));
     node_->broadcast(s, 16);
-  }
-
-  Param& param(const std::string& name) {
-    for (Param& p : params_) {
-      if (p.name == name) return p;
-    }
-    return params_[0];
-  }
-
-  static bool get_set(void* self, const dc::GetSet::Request& req, const dc::RxTransfer&,
-                      dc::GetSet::Response& resp) noexcept {
-    auto* esc = static_cast<TestEsc*>(self);
-    Param* p = nullptr;
-    if (req.name.len > 0) {
-      for (Param& q : esc->params_) {
-        if (q.name == req.name.str()) p = &q;
-      }
-    } else if (req.index < esc->params_.size()) {
-      p = &esc->params_[req.index];
-    }
-    if (p == nullptr) return true;  // empty response: no such parameter
-    if (req.value.tag == p->value.tag) {
-      const double x = req.value.tag == Value::Tag::integer ? static_cast<double>(req.value.integer_value)
-                                                             : static_cast<double>(req.value.real_value);
-      const bool numeric = req.value.tag == Value::Tag::integer || req.value.tag == Value::Tag::real;
-      if (!numeric || ((!p->min || x >= *p->min) && (!p->max || x <= *p->max))) {
-        p->value = req.value;
-        esc->say("set " + p->name);
-      }
-    }
-    resp.value = p->value;
-    resp.default_value = p->default_value;
-    const auto bound = [&](std::optional<double> b) {
-      dc::param::NumericValue n;
-      if (!b) return n;
-      if (p->value.tag == Value::Tag::integer) {
-        n.tag = dc::param::NumericValue::Tag::integer;
-        n.integer_value = static_cast<std::int64_t>(*b);
-      } else {
-        n.tag = dc::param::NumericValue::Tag::real;
-        n.real_value = static_cast<float>(*b);
-      }
-      return n;
-    };
-    resp.min_value = bound(p->min);
-    resp.max_value = bound(p->max);
-    resp.name.assign(p->name);
-    return true;
-  }
-
-  static bool execute_opcode(void* self, const dc::ExecuteOpcode::Request& req,
-                             const dc::RxTransfer&, dc::ExecuteOpcode::Response& resp) noexcept {
-    auto* esc = static_cast<TestEsc*>(self);
-    if (req.opcode == dc::ExecuteOpcode::kOpcodeSave) {
-      resp.ok = esc->save();
-      esc->say(resp.ok ? "saved" : "save failed");
-    } else if (req.opcode == dc::ExecuteOpcode::kOpcodeErase) {
-      for (Param& p : esc->params_) p.value = p.default_value;
-      resp.ok = esc->save();
-      esc->say("erased");
-    }
-    return true;
   }
 
   static bool restart(void* self, const dc::RestartNode::Request& req, const dc::RxTransfer&,
@@ -214,46 +157,6 @@ class TestEsc {
     resp.ok = req.magic_number == dc::RestartNode::kMagicNumber;
     if (resp.ok) esc->restart_at_ = adrc::can::DronecanNode::now_us() + 50'000;
     return true;
-  }
-
-  // The state file: one "NAME VALUE" line per parameter (integers, reals, 0/1, text).
-  bool save() noexcept {
-    if (o_.state.empty()) return false;
-    try {
-      std::ofstream f(o_.state + ".tmp");
-      for (const Param& p : params_) {
-        f << p.name << ' ';
-        switch (p.value.tag) {
-          case Value::Tag::integer: f << p.value.integer_value; break;
-          case Value::Tag::real: f << p.value.real_value; break;
-          case Value::Tag::boolean: f << int{p.value.boolean_value}; break;
-          case Value::Tag::string: f << p.value.string_value.str(); break;
-          case Value::Tag::empty: break;
-        }
-        f << '\n';
-      }
-      f.close();
-      return f.good() && std::rename((o_.state + ".tmp").c_str(), o_.state.c_str()) == 0;
-    } catch (...) {
-      return false;
-    }
-  }
-
-  void load() {
-    if (o_.state.empty()) return;
-    std::ifstream f(o_.state);
-    std::string name, rest;
-    while (f >> name && std::getline(f >> std::ws, rest)) {
-      Param& p = param(name);
-      if (p.name != name) continue;
-      switch (p.value.tag) {
-        case Value::Tag::integer: p.value.integer_value = std::stoll(rest); break;
-        case Value::Tag::real: p.value.real_value = std::stof(rest); break;
-        case Value::Tag::boolean: p.value.boolean_value = static_cast<std::uint8_t>(std::stoi(rest)); break;
-        case Value::Tag::string: p.value.string_value.assign(rest); break;
-        case Value::Tag::empty: break;
-      }
-    }
   }
 
   int reboot() {
@@ -266,7 +169,7 @@ class TestEsc {
 
   Options o_;
   std::vector<char*> argv_;
-  std::vector<Param> params_;
+  adrc::can::ParamServer params_;
   std::unique_ptr<adrc::can::DronecanNode> node_;
   std::optional<dc::NodeIdAllocatee> allocatee_;
   std::optional<std::uint64_t> restart_at_;
