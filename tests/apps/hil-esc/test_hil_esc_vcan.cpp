@@ -194,7 +194,7 @@ double command_four_until_steady(Commander& bus, const std::vector<int>& raw, do
   const bool ok = bus.drive(raw, true, timeout_s, [&] {
     for (int i = 0; i < 4; ++i) {
       if (!bus.last.count(i) ||
-          std::abs(bus.last[i].rpm - steady_rpm(raw[static_cast<std::size_t>(i)])) > 2.0) {
+          std::abs(bus.last[i].rpm - steady_rpm(raw[static_cast<std::size_t>(i)])) > 1.0) {
         return false;
       }
     }
