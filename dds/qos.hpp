@@ -5,6 +5,7 @@
 //                          and a slow reader must never slow the controller. Writers keep 1;
 //                          readers keep kTelemetryReaderDepth samples per vehicle, so a reader
 //                          that is descheduled for up to ~2 s at 1 kHz still loses nothing.
+//   EscStatus              as Telemetry; readers keep kEscStatusReaderDepth per ESC (5 s at 50 Hz).
 //   AttitudeReference      reliable, transient-local, keep-last 1: a controller that starts
 //                          after the sender still gets the current reference.
 //   BenchStatus            reliable, transient-local, keep-last 1, liveliness MANUAL_BY_TOPIC
@@ -24,6 +25,7 @@ namespace adrc::dds {
 
 inline constexpr std::int32_t kTelemetryWriterDepth = 1;
 inline constexpr std::int32_t kTelemetryReaderDepth = 2048;  // samples per instance
+inline constexpr std::int32_t kEscStatusReaderDepth = 256;   // samples per ESC
 inline constexpr std::int32_t kMaxHistoryDepth = 100000;
 inline constexpr std::chrono::milliseconds kStatusLease{1000};
 // Reliable writers block at most this long in write() when a reader's queue is full.

@@ -1,4 +1,4 @@
-// Field-by-field access to Telemetry and PlantTruth samples, in IDL order, and CSV rows built
+// Field-by-field access to Telemetry, PlantTruth and EscStatus samples, in IDL order, and CSV rows built
 // from it: the single list of fields that hil-telemetry's CSV header, rows and tests share.
 //
 // visit_fields(sample, visitor) calls visitor(name, value) for every field; arrays come as
@@ -67,6 +67,23 @@ void visit_fields(const PlantTruth& t, V& v) {
   v("motor_speed_rad_s", t.motor_speed_rad_s);
 }
 
+template <class V>
+void visit_fields(const EscStatus& e, V& v) {
+  v("vehicle_id", e.vehicle_id);
+  v("esc_index", e.esc_index);
+  v("seq", e.seq);
+  v("stamp_ns", e.stamp_ns);
+  v("interval_ns", e.interval_ns);
+  v("node_id", e.node_id);
+  v("voltage_V", e.voltage_V);
+  v("current_A", e.current_A);
+  v("temperature_K", e.temperature_K);
+  v("rpm", e.rpm);
+  v("power_rating_pct", e.power_rating_pct);
+  v("error_count", e.error_count);
+  v("armed", e.armed);
+}
+
 namespace detail {
 
 inline void append_number(std::string& out, double x) {
@@ -80,6 +97,12 @@ requires std::is_integral_v<I>
 void append_number(std::string& out, I x) {
   char buf[24];
   const auto r = std::to_chars(buf, buf + sizeof(buf), x);
+  out.append(buf, r.ptr);
+}
+
+inline void append_number(std::string& out, float x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), x);  // the shortest that reads back
   out.append(buf, r.ptr);
 }
 

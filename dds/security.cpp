@@ -440,7 +440,7 @@ bool grant_allows(std::string_view grant, int domain_id, std::string_view sectio
 std::string role_hint(std::string_view section, const std::string& type) {
   if (section == "subscribe") return "every role of scripts/dds-security may read it";
   if (type == "AttitudeReference") return "that is the operator's role";
-  if (type == "Telemetry") return "that is the controller's role";
+  if (type == "Telemetry" || type == "EscStatus") return "that is the controller's role";
   if (type == "PlantTruth") return "that is the plant's role";
   if (type == "BenchStatus") return "that is the controller's and the plant's role";
   return "no role of scripts/dds-security may";

@@ -90,6 +90,7 @@ Bus::Bus(const BusConfig& config)
       telemetry_(participant_, config.topic_name<Telemetry>()),
       truth_(participant_, config.topic_name<PlantTruth>()),
       reference_(participant_, config.topic_name<AttitudeReference>()),
-      status_(participant_, config.topic_name<BenchStatus>()) {}
+      status_(participant_, config.topic_name<BenchStatus>()),
+      esc_(participant_, config.topic_name<EscStatus>()) {}
 
 }  // namespace adrc::dds

@@ -2,7 +2,7 @@
 // (domain id, topic prefix) shared by every bench process and tool.
 //
 // Topic names are "<prefix>/<Type>", prefix "adrc" by default: adrc/Telemetry,
-// adrc/PlantTruth, adrc/AttitudeReference, adrc/BenchStatus. The prefix keeps parallel benches
+// adrc/PlantTruth, adrc/AttitudeReference, adrc/BenchStatus, adrc/EscStatus. The prefix keeps parallel benches
 // (or tests) on one domain apart.
 //
 // Environment (read by BusConfig::from_env, overridden by command-line options):
@@ -29,6 +29,7 @@ using Telemetry = adrc_msg_Telemetry;
 using PlantTruth = adrc_msg_PlantTruth;
 using AttitudeReference = adrc_msg_AttitudeReference;
 using BenchStatus = adrc_msg_BenchStatus;
+using EscStatus = adrc_msg_EscStatus;
 
 template <>
 struct TopicTraits<Telemetry> {
@@ -64,6 +65,15 @@ struct TopicTraits<BenchStatus> {
   static Qos reader_qos() { return status_reader_qos(); }
 };
 
+// As Telemetry (best-effort, volatile, keep-last per instance, that is per ESC).
+template <>
+struct TopicTraits<EscStatus> {
+  static constexpr std::string_view kTypeName = "EscStatus";
+  static const dds_topic_descriptor_t* descriptor() noexcept { return &adrc_msg_EscStatus_desc; }
+  static Qos writer_qos() { return telemetry_qos(kTelemetryWriterDepth); }
+  static Qos reader_qos() { return telemetry_qos(kEscStatusReaderDepth); }
+};
+
 inline constexpr std::string_view kDefaultTopicPrefix = "adrc";
 // Highest domain id with Cyclone's default port mapping (7400 + 250 * domain + ...).
 inline constexpr int kMaxDomainId = 230;
@@ -95,7 +105,7 @@ int parse_domain_id(std::string_view text, std::string_view what);
 std::string describe_bus(const BusConfig& config);
 
 // One participant on the configured domain (with DDS Security if configured: call
-// check_security() first for a clear error) and the four topics.
+// check_security() first for a clear error) and the five topics.
 class Bus {
  public:
   explicit Bus(const BusConfig& config);
@@ -106,6 +116,7 @@ class Bus {
   const Topic<PlantTruth>& truth() const noexcept { return truth_; }
   const Topic<AttitudeReference>& reference() const noexcept { return reference_; }
   const Topic<BenchStatus>& status() const noexcept { return status_; }
+  const Topic<EscStatus>& esc() const noexcept { return esc_; }
 
   template <class T>
   const Topic<T>& topic() const noexcept;
@@ -135,6 +146,7 @@ class Bus {
   Topic<PlantTruth> truth_;
   Topic<AttitudeReference> reference_;
   Topic<BenchStatus> status_;
+  Topic<EscStatus> esc_;
 };
 
 template <>
@@ -152,6 +164,10 @@ inline const Topic<AttitudeReference>& Bus::topic<AttitudeReference>() const noe
 template <>
 inline const Topic<BenchStatus>& Bus::topic<BenchStatus>() const noexcept {
   return status_;
+}
+template <>
+inline const Topic<EscStatus>& Bus::topic<EscStatus>() const noexcept {
+  return esc_;
 }
 
 }  // namespace adrc::dds

@@ -21,12 +21,13 @@ struct CommonOptions {
 struct EchoOptions {
   CommonOptions common;
   double rate_hz = 2.0;  // lines per second per topic, at most
-  bool telemetry = true, truth = true, status = true, reference = true;
+  bool telemetry = true, truth = true, status = true, reference = true, esc = true;
 };
 
 struct RecordOptions {
   CommonOptions common;
   std::string file;
+  std::string esc_file;            // EscStatus rows (default: FILE's name with -esc.csv)
   std::uint64_t count = 0;         // stop after this many telemetry rows (0: no limit)
   double join_tolerance_ms = 5.0;  // largest |truth stamp - telemetry stamp| joined
   double hold_ms = 200.0;          // longest a row waits for plant truth

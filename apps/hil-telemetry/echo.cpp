@@ -1,4 +1,5 @@
 // hil-telemetry echo: the latest sample of each topic, at most --rate lines per second each.
+#include <array>
 #include <cstdio>
 #include <optional>
 
@@ -26,6 +27,7 @@ struct EchoSink : SinkBase {
   Latest<dds::PlantTruth> truth;
   Latest<dds::BenchStatus> status;
   Latest<dds::AttitudeReference> reference;
+  std::array<Latest<dds::EscStatus>, 32> esc;  // by esc_index: each ESC at the rate limit
   std::int64_t start_ns = rt::monotonic_now_ns();
   std::int64_t last_rx_ns = 0;
   std::uint64_t received = 0;
@@ -41,6 +43,7 @@ struct EchoSink : SinkBase {
   void on(const dds::PlantTruth& s, const Rx& rx) { keep(truth, s, rx); }
   void on(const dds::BenchStatus& s, const Rx& rx) { keep(status, s, rx); }
   void on(const dds::AttitudeReference& s, const Rx& rx) { keep(reference, s, rx); }
+  void on(const dds::EscStatus& s, const Rx& rx) { keep(esc[s.esc_index % esc.size()], s, rx); }
   void on_status_liveliness(const dds_liveliness_changed_status_t& l) {
     std::printf(
         "[%8.3f s] BenchStatus writers: %u alive, %u not alive%s\n", elapsed_s(), l.alive_count,
@@ -68,7 +71,7 @@ struct EchoSink : SinkBase {
 }  // namespace
 
 int run_echo(const EchoOptions& o, rt::StopSignals& stop) {
-  const TopicSelection topics{o.telemetry, o.truth, o.status, o.reference};
+  const TopicSelection topics{o.telemetry, o.truth, o.status, o.reference, o.esc};
   const dds::BusConfig config = o.common.bus.resolve(topic_use(topics));
   Subscription sub(config, topics, vehicle_filter(o.common));
   std::fprintf(stderr, "hil-telemetry echo: %s (%s)\n", sub.topic_list().c_str(),
@@ -85,6 +88,7 @@ int run_echo(const EchoOptions& o, rt::StopSignals& stop) {
     sink.print(sink.truth, now, min_interval_ns);
     sink.print(sink.status, now, min_interval_ns);
     sink.print(sink.reference, now, min_interval_ns);
+    for (auto& e : sink.esc) sink.print(e, now, min_interval_ns);
     std::fflush(stdout);
     if (duration_ns > 0 && now - sink.start_ns >= duration_ns) break;
     if (timeout_ns > 0 && sink.received == 0 && now - sink.start_ns >= timeout_ns) {

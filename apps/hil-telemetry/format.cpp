@@ -76,6 +76,20 @@ std::string format_sample(const dds::BenchStatus& s) {
       static_cast<unsigned long long>(s.telemetry_dropped),
       static_cast<unsigned long>(s.references_accepted),
       static_cast<unsigned long>(s.references_rejected));
+  if (s.node == adrc_msg_NODE_CONTROLLER) {
+    out += printf_string(" esc_statuses=%llu esc_silences=%llu",
+                         static_cast<unsigned long long>(s.esc_statuses),
+                         static_cast<unsigned long long>(s.esc_silences));
+    if (s.esc_silent_mask != 0) {
+      out += " ESC_SILENT=";
+      bool first = true;
+      for (unsigned i = 0; i < 32; ++i) {
+        if ((s.esc_silent_mask & (1u << i)) == 0) continue;
+        out += (first ? "" : ",") + std::to_string(i);
+        first = false;
+      }
+    }
+  }
   if (s.last_reject_reason != adrc_msg_REJECT_NONE) {
     out += std::string(" last_reject=") + dds::reject_reason_name(s.last_reject_reason) + " \"" +
            s.last_reject_text + "\"";
@@ -101,6 +115,17 @@ std::string format_sample(const dds::AttitudeReference& r) {
       break;
   }
   return out;
+}
+
+std::string format_sample(const dds::EscStatus& e) {
+  return printf_string(
+      "EscStatus v%u ESC %u (node %u) #%llu %.2fV %.2fA %.1fK rpm=%ld power=%u%% errors=%lu "
+      "interval=%.1fms %s",
+      e.vehicle_id, e.esc_index, e.node_id, static_cast<unsigned long long>(e.seq),
+      static_cast<double>(e.voltage_V), static_cast<double>(e.current_A),
+      static_cast<double>(e.temperature_K), static_cast<long>(e.rpm), e.power_rating_pct,
+      static_cast<unsigned long>(e.error_count), static_cast<double>(e.interval_ns) * 1e-6,
+      e.armed ? "ARMED" : "disarmed");
 }
 
 }  // namespace adrc::tools

@@ -11,5 +11,6 @@ std::string format_sample(const dds::Telemetry& t);
 std::string format_sample(const dds::PlantTruth& t);
 std::string format_sample(const dds::BenchStatus& s);
 std::string format_sample(const dds::AttitudeReference& r);
+std::string format_sample(const dds::EscStatus& e);
 
 }  // namespace adrc::tools

@@ -1,6 +1,7 @@
 // hil-telemetry: watches the bench's DDS topics.
 //   hil-telemetry echo               human-readable, rate-limited view of every topic
-//   hil-telemetry record FILE.csv    controller telemetry joined with plant truth by time
+//   hil-telemetry record FILE.csv    controller telemetry joined with plant truth by time (and
+//                                    the EscStatus samples in FILE-esc.csv)
 //   hil-telemetry stats              rates, gaps by sample counter, latency
 // SIGINT / SIGTERM end every command cleanly (record flushes and closes its file).
 #include <algorithm>
@@ -40,15 +41,19 @@ int main(int argc, char** argv) {
   std::vector<std::string> topics;
   echo_cmd
       ->add_option("--topics", topics,
-                   "topics to show: telemetry, truth, status, reference (default: all)")
-      ->check(CLI::IsMember({"telemetry", "truth", "status", "reference"}))
+                   "topics to show: telemetry, truth, status, reference, esc (default: all)")
+      ->check(CLI::IsMember({"telemetry", "truth", "status", "reference", "esc"}))
       ->delimiter(',');
 
   adrc::tools::RecordOptions record;
   CLI::App* record_cmd =
-      app.add_subcommand("record", "write Telemetry joined with PlantTruth (by stamp_ns) to CSV");
+      app.add_subcommand("record",
+                         "write Telemetry joined with PlantTruth (by stamp_ns) to CSV, and "
+                         "EscStatus (one row per ESC status) to a second CSV");
   add_common(*record_cmd, record.common);
   record_cmd->add_option("file", record.file, "output CSV file")->required();
+  record_cmd->add_option("--esc-file", record.esc_file,
+                         "EscStatus CSV (default: FILE with its .csv replaced by -esc.csv)");
   record_cmd->add_option("--count", record.count, "stop after this many rows (0: no limit)");
   record_cmd
       ->add_option("--join-tolerance-ms", record.join_tolerance_ms,
@@ -86,6 +91,7 @@ int main(int argc, char** argv) {
         echo.truth = has("truth");
         echo.status = has("status");
         echo.reference = has("reference");
+        echo.esc = has("esc");
       }
       return adrc::tools::run_echo(echo, stop);
     }

@@ -2,11 +2,14 @@
 // sample nearest in stamp_ns (dds/truth_join.hpp). Columns: the Telemetry fields
 // (dds/sample_fields.hpp), latency_us (DDS source timestamp to reception), truth_dt_us
 // (truth stamp - telemetry stamp, empty when not joined), then truth_<PlantTruth fields>.
+// EscStatus samples go to a second file (--esc-file, default FILE-esc.csv), one row per sample as
+// it arrives (the EscStatus fields, then latency_us), created with the first sample.
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -29,36 +32,38 @@ struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
 };
 
-struct RecordSink : SinkBase {
-  using SinkBase::on;
-  explicit RecordSink(const dds::JoinOptions& join) : joiner(join) {}
-  dds::TruthJoiner joiner;
-  std::map<std::uint16_t, dds::SequenceTracker> seq;  // per vehicle
-  std::uint64_t telemetry_received = 0;
-  std::int64_t first_rx_ns = 0;
-  std::int64_t last_rx_ns = 0;
-
-  void on(const dds::Telemetry& t, const Rx& rx) {
-    if (telemetry_received++ == 0) first_rx_ns = rx.mono_ns;
-    last_rx_ns = rx.mono_ns;
-    seq[t.vehicle_id].add(t.sample_seq);
-    joiner.add_telemetry(t, rx.mono_ns, rx.latency_ns());
-  }
-  void on(const dds::PlantTruth& t, const Rx&) { joiner.add_truth(t); }
-};
-
-class CsvWriter {
+// A buffered output file: written out when the buffer is full and at flush().
+class CsvFile {
  public:
-  explicit CsvWriter(const std::string& path)
+  explicit CsvFile(const std::string& path)
       : buffer_(1 << 20), file_(std::fopen(path.c_str(), "w")) {
     if (!file_) {
       throw std::runtime_error("cannot open '" + path + "' for writing: " + errno_text(errno));
     }
-    // Written out when full and every second (flush()); glibc ignores the size without a buffer.
+    // glibc ignores the size without a buffer.
     std::setvbuf(file_.get(), buffer_.data(), _IOFBF, buffer_.size());
+  }
+  void put(const std::string& line) {
+    if (std::fwrite(line.data(), 1, line.size(), file_.get()) != line.size()) {
+      throw std::runtime_error("write failed: " + errno_text(errno));
+    }
+  }
+  void flush() {
+    if (std::fflush(file_.get()) != 0)
+      throw std::runtime_error("write failed: " + errno_text(errno));
+  }
+
+ private:
+  std::vector<char> buffer_;  // outlives file_ (declared first, destroyed last)
+  std::unique_ptr<std::FILE, FileCloser> file_;
+};
+
+class CsvWriter {
+ public:
+  explicit CsvWriter(const std::string& path) : file_(path) {
     line_ = dds::csv_header<dds::Telemetry>() + ",latency_us,truth_dt_us," +
             dds::csv_header<dds::PlantTruth>("truth_") + "\n";
-    put();
+    file_.put(line_);
   }
   void row(const dds::PendingTelemetry& p, const dds::PlantTruth* truth) {
     line_.clear();
@@ -76,40 +81,91 @@ class CsvWriter {
       dds::append_csv_empty<dds::PlantTruth>(line_);
     }
     line_ += "\n";
-    put();
+    file_.put(line_);
     ++rows_;
   }
-  void flush() {
-    if (std::fflush(file_.get()) != 0)
-      throw std::runtime_error("write failed: " + errno_text(errno));
-  }
+  void flush() { file_.flush(); }
   std::uint64_t rows() const noexcept { return rows_; }
 
  private:
-  void put() {
-    if (std::fwrite(line_.data(), 1, line_.size(), file_.get()) != line_.size()) {
-      throw std::runtime_error("write failed: " + errno_text(errno));
-    }
-  }
-  std::vector<char> buffer_;  // outlives file_ (declared first, destroyed last)
-  std::unique_ptr<std::FILE, FileCloser> file_;
+  CsvFile file_;
   std::string line_;
   std::uint64_t rows_ = 0;
 };
 
+// The EscStatus file, opened at its first row (no ESC telemetry: no file).
+class EscCsvWriter {
+ public:
+  explicit EscCsvWriter(std::string path) : path_(std::move(path)) {}
+  void row(const dds::EscStatus& e, std::int64_t latency_ns) {
+    if (!file_) {
+      file_.emplace(path_);
+      file_->put(dds::csv_header<dds::EscStatus>() + ",latency_us\n");
+    }
+    line_.clear();
+    dds::append_csv_row(line_, e);
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), ",%.3f\n", static_cast<double>(latency_ns) * 1e-3);
+    line_ += buf;
+    file_->put(line_);
+    ++rows_;
+  }
+  void flush() {
+    if (file_) file_->flush();
+  }
+  std::uint64_t rows() const noexcept { return rows_; }
+  const std::string& path() const noexcept { return path_; }
+
+ private:
+  std::string path_;
+  std::optional<CsvFile> file_;
+  std::string line_;
+  std::uint64_t rows_ = 0;
+};
+
+struct RecordSink : SinkBase {
+  using SinkBase::on;
+  RecordSink(const dds::JoinOptions& join, EscCsvWriter& esc_csv) : joiner(join), esc(esc_csv) {}
+  dds::TruthJoiner joiner;
+  std::map<std::uint16_t, dds::SequenceTracker> seq;  // per vehicle
+  std::uint64_t telemetry_received = 0;
+  std::int64_t first_rx_ns = 0;
+  std::int64_t last_rx_ns = 0;
+
+  void on(const dds::Telemetry& t, const Rx& rx) {
+    if (telemetry_received++ == 0) first_rx_ns = rx.mono_ns;
+    last_rx_ns = rx.mono_ns;
+    seq[t.vehicle_id].add(t.sample_seq);
+    joiner.add_telemetry(t, rx.mono_ns, rx.latency_ns());
+  }
+  void on(const dds::PlantTruth& t, const Rx&) { joiner.add_truth(t); }
+  void on(const dds::EscStatus& e, const Rx& rx) { esc.row(e, rx.latency_ns()); }
+  EscCsvWriter& esc;
+};
+
+std::string default_esc_file(const std::string& file) {
+  const std::string ext = ".csv";
+  if (file.size() > ext.size() && file.compare(file.size() - ext.size(), ext.size(), ext) == 0) {
+    return file.substr(0, file.size() - ext.size()) + "-esc.csv";
+  }
+  return file + "-esc.csv";
+}
+
 }  // namespace
 
 int run_record(const RecordOptions& o, rt::StopSignals& stop) {
-  const TopicSelection topics{.telemetry = true, .truth = true};
+  const TopicSelection topics{.telemetry = true, .truth = true, .esc = true};
   const dds::BusConfig config = o.common.bus.resolve(topic_use(topics));
   dds::JoinOptions join;
   join.tolerance_ns = static_cast<std::int64_t>(o.join_tolerance_ms * 1e6);
   join.hold_ns = static_cast<std::int64_t>(o.hold_ms * 1e6);
   Subscription sub(config, topics, vehicle_filter(o.common));
   CsvWriter csv(o.file);
-  RecordSink sink(join);
-  std::fprintf(stderr, "hil-telemetry record: %s -> %s (%s)\n", sub.topic_list().c_str(),
-               o.file.c_str(), dds::describe_bus(config).c_str());
+  EscCsvWriter esc_csv(o.esc_file.empty() ? default_esc_file(o.file) : o.esc_file);
+  RecordSink sink(join, esc_csv);
+  std::fprintf(stderr, "hil-telemetry record: %s -> %s, EscStatus -> %s (%s)\n",
+               sub.topic_list().c_str(), o.file.c_str(), esc_csv.path().c_str(),
+               dds::describe_bus(config).c_str());
 
   const std::int64_t start_ns = rt::monotonic_now_ns();
   const auto timeout_ns = static_cast<std::int64_t>(o.common.timeout_s * 1e9);
@@ -128,6 +184,7 @@ int run_record(const RecordOptions& o, rt::StopSignals& stop) {
     sink.joiner.drain(now, emit);
     if (now - last_flush_ns >= kFlushPeriod_ns) {
       csv.flush();
+      esc_csv.flush();
       last_flush_ns = now;
     }
     if (sink.telemetry_received == 0) {
@@ -158,6 +215,7 @@ int run_record(const RecordOptions& o, rt::StopSignals& stop) {
   }
   sink.joiner.flush(emit);
   csv.flush();
+  esc_csv.flush();
   std::uint64_t lost = 0, gaps = 0;
   for (const auto& [vehicle, s] : sink.seq) {
     lost += s.lost();
@@ -165,11 +223,12 @@ int run_record(const RecordOptions& o, rt::StopSignals& stop) {
   }
   std::fprintf(stderr,
                "hil-telemetry record: %s: %llu rows (%llu joined with plant truth), %llu samples "
-               "lost in %llu gaps -> %s\n",
+               "lost in %llu gaps -> %s; %llu EscStatus rows%s%s\n",
                why, static_cast<unsigned long long>(csv.rows()),
                static_cast<unsigned long long>(sink.joiner.joined()),
                static_cast<unsigned long long>(lost), static_cast<unsigned long long>(gaps),
-               o.file.c_str());
+               o.file.c_str(), static_cast<unsigned long long>(esc_csv.rows()),
+               esc_csv.rows() > 0 ? " -> " : "", esc_csv.rows() > 0 ? esc_csv.path().c_str() : "");
   return rc;
 }
 

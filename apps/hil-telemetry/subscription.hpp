@@ -20,6 +20,7 @@ struct TopicSelection {
   bool truth = false;
   bool status = false;
   bool reference = false;
+  bool esc = false;  // EscStatus
 };
 
 // What a subscription to `topics` reads, for the DDS Security permission check.
@@ -29,6 +30,7 @@ inline dds::TopicUse topic_use(const TopicSelection& topics) {
   if (topics.truth) use.subscribe.push_back("PlantTruth");
   if (topics.status) use.subscribe.push_back("BenchStatus");
   if (topics.reference) use.subscribe.push_back("AttitudeReference");
+  if (topics.esc) use.subscribe.push_back("EscStatus");
   return use;
 }
 
@@ -46,6 +48,7 @@ struct SinkBase {
   void on(const dds::PlantTruth&, const Rx&) {}
   void on(const dds::BenchStatus&, const Rx&) {}
   void on(const dds::AttitudeReference&, const Rx&) {}
+  void on(const dds::EscStatus&, const Rx&) {}
   void on_status_liveliness(const dds_liveliness_changed_status_t&) {}
 };
 
@@ -77,6 +80,7 @@ class Subscription {
   std::optional<dds::Reader<dds::PlantTruth>> truth_;
   std::optional<dds::Reader<dds::BenchStatus>> status_;
   std::optional<dds::Reader<dds::AttitudeReference>> reference_;
+  std::optional<dds::Reader<dds::EscStatus>> esc_;
   std::vector<dds::ReadCondition> conditions_;
   dds::WaitSet waitset_;
   // Large: on the heap, allocated once.
@@ -84,6 +88,7 @@ class Subscription {
   std::unique_ptr<dds::SampleBuffer<dds::PlantTruth, 64>> truth_buffer_;
   std::unique_ptr<dds::SampleBuffer<dds::BenchStatus, 8>> status_buffer_;
   std::unique_ptr<dds::SampleBuffer<dds::AttitudeReference, 8>> reference_buffer_;
+  std::unique_ptr<dds::SampleBuffer<dds::EscStatus, 64>> esc_buffer_;
 };
 
 template <class T, std::size_t N, class Sink>
@@ -116,7 +121,8 @@ std::size_t Subscription::poll(std::chrono::nanoseconds timeout, Sink& sink) {
     }
   }
   return drain(telemetry_, *telemetry_buffer_, sink) + drain(truth_, *truth_buffer_, sink) +
-         drain(status_, *status_buffer_, sink) + drain(reference_, *reference_buffer_, sink);
+         drain(status_, *status_buffer_, sink) + drain(reference_, *reference_buffer_, sink) +
+         drain(esc_, *esc_buffer_, sink);
 }
 
 }  // namespace adrc::tools

@@ -82,6 +82,25 @@ dds::PlantTruth to_truth(const PlantRecord& r, std::uint16_t vehicle_id, std::ui
   return p;
 }
 
+dds::EscStatus to_esc_status(const EscStatusRecord& r, std::uint16_t vehicle_id,
+                             std::uint64_t sample_seq) noexcept {
+  dds::EscStatus e{};
+  e.vehicle_id = vehicle_id;
+  e.esc_index = r.esc_index;
+  e.seq = sample_seq;
+  e.stamp_ns = r.rx_ns;
+  e.interval_ns = r.interval_ns;
+  e.node_id = r.node_id;
+  e.voltage_V = static_cast<float>(r.voltage_V);
+  e.current_A = static_cast<float>(r.current_A);
+  e.temperature_K = static_cast<float>(r.temperature_K);
+  e.rpm = r.rpm;
+  e.power_rating_pct = r.power_rating_pct;
+  e.error_count = r.error_count;
+  e.armed = r.armed;
+  return e;
+}
+
 ReferenceCommand to_command(const dds::AttitudeReference& ref,
                             const ReferenceCommand& base) noexcept {
   ReferenceCommand c;
@@ -163,6 +182,7 @@ DdsNode<R>::DdsNode(const Config& config, ReferenceMailbox* reference, const Ref
       base_(base),
       wall_minus_monotonic_ns_(dds::wall_ns() - rt::monotonic_now_ns()) {
   waitset_.attach(wake_, 0);
+  if constexpr (std::is_same_v<R, ControllerRecord>) esc_writer_.emplace(bus_.writer<dds::EscStatus>());
   if (reference_ != nullptr) {
     reference_reader_.emplace(bus_.reader<dds::AttitudeReference>());
     reference_ready_.emplace(*reference_reader_);
@@ -251,6 +271,13 @@ void DdsNode<R>::take_references() noexcept {
 }
 
 template <class R>
+void DdsNode<R>::publish_esc(const EscStatusRecord& r) noexcept {
+  if (!esc_writer_) return;
+  const dds::Status st = esc_writer_->write(to_esc_status(r, config_.options.vehicle_id, esc_seq_++));
+  (st.ok() ? counters_.esc_written : counters_.esc_errors).fetch_add(1, std::memory_order_relaxed);
+}
+
+template <class R>
 void DdsNode<R>::publish_status() noexcept {
   const LoopStatus& s = loop_status_.read_ref();
   dds::BenchStatus st{};
@@ -268,6 +295,12 @@ void DdsNode<R>::publish_status() noexcept {
   st.telemetry_dropped = queue_.dropped();
   gate_.fill_status(st);
   st.health = bench_health(s, st.telemetry_dropped, st.references_rejected);
+  if (const EscLink* esc = esc_link_.load()) {
+    st.esc_silent_mask = esc->silent_mask.load(std::memory_order_relaxed);
+    st.esc_silences = esc->silences.load(std::memory_order_relaxed);
+    st.esc_statuses = esc->statuses.load(std::memory_order_relaxed);
+    if (st.esc_silent_mask != 0 && st.health == adrc_msg_HEALTH_OK) st.health = adrc_msg_HEALTH_DEGRADED;
+  }
   const dds::Status rc = status_writer_.write(st);
   (rc.ok() ? counters_.status_written : counters_.status_errors)
       .fetch_add(1, std::memory_order_relaxed);
@@ -314,6 +347,10 @@ Json DdsNode<R>::summary() const {
   j["telemetry_dropped"] = queue_.dropped();
   j["status_written"] = counters_.status_written.load();
   j["status_errors"] = counters_.status_errors.load();
+  if (esc_writer_) {
+    j["esc_status_written"] = counters_.esc_written.load();
+    j["esc_status_errors"] = counters_.esc_errors.load();
+  }
   if (reference_ != nullptr) {
     Json r;
     r["accepted"] = gate_.accepted();

@@ -18,7 +18,10 @@
 //                  rejected one is counted and its reason published. BenchStatus goes out at
 //                  `status_rate_hz` (>= 3 per liveliness lease), at once after a reference, and
 //                  once more at stop(), with the RT loop's counters read from its LoopStatus
-//                  mailbox and the writer queue's drops.
+//                  mailbox, the writer queue's drops and (controller) the ESC watch's counters
+//                  (hil/node/esc_watch.hpp, set_esc_link).
+//   EscStatus      (controller) publish_esc() writes one sample per esc.Status the bus services
+//                  thread (hil/process/bus_services.hpp) received, from that thread.
 //
 // Set-up (the constructor) throws dds::DdsError or std::invalid_argument; nothing here is RT-safe
 // except the conversions, which are pure.
@@ -37,6 +40,7 @@
 #include "dds/topics.hpp"
 #include "hil/log/summary.hpp"
 #include "hil/loop/telemetry_tap.hpp"
+#include "hil/node/esc_watch.hpp"
 #include "hil/node/records.hpp"
 #include "hil/node/reference_input.hpp"
 #include "hil/node/run_mode.hpp"
@@ -52,6 +56,9 @@ dds::Telemetry to_telemetry(const ControllerRecord& r, std::uint16_t vehicle_id,
 // `hil-telemetry record` joins a Telemetry sample with the truth of the state it measured.
 dds::PlantTruth to_truth(const PlantRecord& r, std::uint16_t vehicle_id, std::uint64_t sample_seq,
                          std::int64_t period_ns, RunMode mode) noexcept;
+// One received esc.Status as its DDS sample (stamp_ns: the controller's receive time rx_ns).
+dds::EscStatus to_esc_status(const EscStatusRecord& r, std::uint16_t vehicle_id,
+                             std::uint64_t sample_seq) noexcept;
 // An accepted AttitudeReference as the RT thread's reference command: HOLD -> hold, ATTITUDE ->
 // attitude_target (slew rate / acceleration as its limits, the final-approach gain of `base`),
 // RATE_PROFILE -> sinusoid (offsets alone: a constant rate). seq is the sender's.
@@ -97,6 +104,8 @@ struct DdsNodeCounters {
   std::atomic<std::uint32_t> references_accepted{0};   // the gate's counts, mirrored
   std::atomic<std::uint32_t> references_rejected{0};
   std::atomic<std::uint8_t> last_reject_reason{0};  // dds::RejectReason
+  std::atomic<std::uint64_t> esc_written{0};        // EscStatus samples written (controller)
+  std::atomic<std::uint64_t> esc_errors{0};
 };
 
 template <class R>
@@ -160,6 +169,13 @@ class DdsNode {
   // RT thread has ended, so that the last status carries its final counters.
   void stop();
 
+  // Controller: BenchStatus reports the ESC watch's counters from `link` (which must outlive the
+  // node); nullptr: zeros. Any thread.
+  void set_esc_link(const EscLink* link) noexcept { esc_link_.store(link); }
+  // Controller: writes `r` as an EscStatus sample. From one thread at a time (the bus services
+  // thread); does nothing for the plant. Not RT-safe.
+  void publish_esc(const EscStatusRecord& r) noexcept;
+
   std::uint64_t telemetry_dropped() const noexcept { return queue_.dropped(); }
   const DdsNodeCounters& counters() const noexcept { return counters_; }
   // After stop() (while running: counters()): the gate's counters (controller).
@@ -180,6 +196,9 @@ class DdsNode {
   dds::Bus bus_;
   dds::Writer<Sample> writer_;
   dds::Writer<dds::BenchStatus> status_writer_;
+  std::optional<dds::Writer<dds::EscStatus>> esc_writer_;  // controller only
+  std::uint64_t esc_seq_ = 0;
+  std::atomic<const EscLink*> esc_link_{nullptr};
   std::optional<dds::Reader<dds::AttitudeReference>> reference_reader_;
   std::optional<dds::ReadCondition> reference_ready_;
   dds::GuardCondition wake_;

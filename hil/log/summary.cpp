@@ -147,6 +147,7 @@ Json controller_summary(const RunInfo& info, const rt::RtSetupReport& report,
   fs["failsafes"] = f.counters().failsafes;
   fs["timeouts"] = f.counters().timeouts;
   fs["invalid_runs"] = f.counters().invalid_runs;
+  fs["esc_faults"] = f.counters().esc_faults;
   fs["arms"] = f.counters().arms;
   fs["rearms"] = f.counters().rearms;
   fs["valid_samples"] = f.counters().valid_samples;

@@ -1,9 +1,11 @@
 # hil_node: the controller and plant nodes' logic with no I/O (frames and their receive times in,
 # frames to send and one record per cycle out), the failsafe, IMU checks, the emulated ESCs,
-# lockstep bookkeeping and the in-process loopback. Pure: no sockets, clocks, DDS, files or JSON.
+# the ESC silence watcher, lockstep bookkeeping and the in-process loopback. Pure: no sockets,
+# clocks, DDS, files or JSON.
 add_library(hil_node STATIC
   controller_node.cpp
   esc_emulator.cpp
+  esc_watch.cpp
   failsafe.cpp
   frame_io.cpp
   imu_check.cpp

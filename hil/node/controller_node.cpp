@@ -98,8 +98,15 @@ FrameOutcome ControllerNode::on_sample(const bench::ImuSample& s, const RxTime& 
     fill_record(ControllerEvent::duplicate, rec);
     return FrameOutcome::duplicate;
   }
+  if (esc_link_ != nullptr) {
+    failsafe_.set_esc_fault(esc_link_->esc_fault.load(std::memory_order_relaxed), now);
+  }
   const SampleDecision d = failsafe_.on_sample(checked_.usable(), now);
   const bool armed = failsafe_.armed();
+  if (esc_link_ != nullptr) {
+    esc_link_->last_sample_ns.store(now, std::memory_order_relaxed);
+    esc_link_->armed.store(armed, std::memory_order_relaxed);
+  }
   if (armed != armed_sent_) append_arming(now, tx);  // a change: ArmingStatus before the command
   if (d.run_controller) {
     if (d.reset_controller) {
@@ -128,6 +135,7 @@ FrameOutcome ControllerNode::on_sample(const bench::ImuSample& s, const RxTime& 
 
 bool ControllerNode::on_idle(std::int64_t now_ns, TxBatch& tx, ControllerRecord& rec) noexcept {
   if (!failsafe_.on_idle(now_ns)) return false;
+  if (esc_link_ != nullptr) esc_link_->armed.store(false, std::memory_order_relaxed);
   append_zero_command(sample_.sample_counter, now_ns, tx);
   append_arming(now_ns, tx);
   time_ = RxTime{0, now_ns, now_ns};
@@ -156,6 +164,7 @@ std::int64_t ControllerNode::next_housekeeping_ns() const noexcept {
 
 void ControllerNode::stop(std::int64_t now_ns, TxBatch& tx, ControllerRecord& rec) noexcept {
   failsafe_.on_stop(now_ns);
+  if (esc_link_ != nullptr) esc_link_->armed.store(false, std::memory_order_relaxed);
   append_zero_command(sample_.sample_counter, now_ns, tx);
   append_arming(now_ns, tx);  // always: the bus hears the disarm once more
   append_node_status(now_ns, dc::NodeStatus::kModeOffline, tx);

@@ -27,6 +27,7 @@
 
 #include "can/bench_frames.hpp"
 #include "control/attitude_controller.hpp"
+#include "hil/node/esc_watch.hpp"
 #include "hil/node/failsafe.hpp"
 #include "hil/node/frame_io.hpp"
 #include "hil/node/imu_check.hpp"
@@ -86,6 +87,12 @@ class ControllerNode {
   // before the loop starts).
   void set_reference_input(ReferenceMailbox* mailbox) noexcept { reference_input_ = mailbox; }
 
+  // The link to the ESC watch of the bus services thread (hil/node/esc_watch.hpp): every sample
+  // stores the armed state and the sample's time into it and loads its esc_fault flag into the
+  // failsafe (Failsafe::set_esc_fault) before deciding: atomics only. The link must outlive the
+  // node. Without one there is no ESC silence failsafe. Not RT-safe (set it before the loop).
+  void set_esc_link(EscLink* link) noexcept { esc_link_ = link; }
+
   // One received frame. Appends what must be sent now to `tx`; for a sample or duplicate fills
   // `rec` (the caller sets rec.sent_ns and the timing once it has sent). RT-safe.
   FrameOutcome on_frame(const can::Frame& frame, const RxTime& time, TxBatch& tx,
@@ -134,6 +141,7 @@ class ControllerNode {
   RxDispatcher rx_;
   DronecanSender dronecan_;
   ReferenceMailbox* reference_input_ = nullptr;
+  EscLink* esc_link_ = nullptr;
   bool reference_override_ = false;  // a reference came through the input (kept over re-arms)
   control::ReferenceProfile reference_;
   std::int64_t start_ns_;

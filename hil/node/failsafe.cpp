@@ -33,6 +33,8 @@ const char* to_string(FailsafeReason reason) noexcept {
       return "imu_timeout";
     case FailsafeReason::imu_invalid:
       return "imu_invalid";
+    case FailsafeReason::esc_silent:
+      return "esc_silent";
     case FailsafeReason::operator_stop:
       return "operator_stop";
   }
@@ -83,6 +85,10 @@ SampleDecision Failsafe::on_sample(bool valid, std::int64_t now_ns) noexcept {
       }
       break;
     case ArmState::failsafe:
+      if (esc_fault_) {  // an ESC is silent: the samples after it count towards the re-arm
+        valid_in_row_ = 0;
+        break;
+      }
       if (config_.rearm_valid_samples == 0) break;  // latched
       enter(ArmState::rearming, reason_, now_ns);
       [[fallthrough]];
@@ -103,6 +109,17 @@ SampleDecision Failsafe::on_sample(bool valid, std::int64_t now_ns) noexcept {
     if (ramp_done_ < config_.rearm_ramp_samples) ++ramp_done_;
   }
   return d;
+}
+
+void Failsafe::set_esc_fault(bool fault, std::int64_t now_ns) noexcept {
+  esc_fault_ = fault;
+  if (!fault || stopped_) return;
+  if (state_ == ArmState::armed) {
+    enter_failsafe(FailsafeReason::esc_silent, now_ns);
+  } else if (state_ == ArmState::rearming) {
+    valid_in_row_ = 0;
+    enter(ArmState::failsafe, reason_, now_ns);  // not armed: not a new failsafe
+  }
 }
 
 void Failsafe::on_stop(std::int64_t now_ns) noexcept {
@@ -163,7 +180,9 @@ void Failsafe::enter(ArmState to, FailsafeReason reason, std::int64_t now_ns) no
 
 void Failsafe::enter_failsafe(FailsafeReason reason, std::int64_t now_ns) noexcept {
   ++counters_.failsafes;
-  ++(reason == FailsafeReason::imu_timeout ? counters_.timeouts : counters_.invalid_runs);
+  ++(reason == FailsafeReason::imu_timeout   ? counters_.timeouts
+     : reason == FailsafeReason::esc_silent ? counters_.esc_faults
+                                            : counters_.invalid_runs);
   valid_in_row_ = 0;
   enter(ArmState::failsafe, reason, now_ns);
 }

@@ -8,7 +8,9 @@
 //   armed      commands as computed (scaled by the re-arm ramp), ArmingStatus 255, health OK.
 //   failsafe   entered from armed when the IMU is silent for longer than `imu_timeout_ns` (no
 //              sample at all, valid or not) or after `max_invalid_in_row` invalid samples in a
-//              row: commands zero, ArmingStatus 0, health ERROR. The reason is kept.
+//              row, or (with the ESC silence failsafe on) when an ESC has gone silent
+//              (set_esc_fault): commands zero, ArmingStatus 0, health ERROR. The reason is kept.
+//              While the ESC fault lasts the controller does not re-arm.
 //   rearming   in failsafe, valid samples are coming: after `rearm_valid_samples` of them in a row
 //              the controller re-arms: its ESO and reference are reset (the caller does it when
 //              SampleDecision::reset_controller is set) and the command is ramped from zero to
@@ -30,11 +32,12 @@ namespace adrc::hil {
 enum class ArmState : std::uint8_t { starting = 0, armed = 1, failsafe = 2, rearming = 3 };
 
 // Values as dds/idl/adrc_hil.idl's FailsafeState (FAILSAFE_NONE, _IMU_TIMEOUT, _IMU_INVALID,
-// _OPERATOR).
+// _ESC_FAULT, _OPERATOR).
 enum class FailsafeReason : std::uint8_t {
   none = 0,
   imu_timeout = 1,
   imu_invalid = 2,
+  esc_silent = 5,     // an ESC's esc.Status stopped while armed (hil/node/esc_watch.hpp)
   operator_stop = 6,  // SIGINT / SIGTERM: disarmed for good
 };
 
@@ -76,6 +79,7 @@ struct FailsafeCounters {
   std::uint64_t failsafes = 0;     // armed -> failsafe, both reasons (rearming -> failsafe is not)
   std::uint64_t timeouts = 0;      // ... because of silence
   std::uint64_t invalid_runs = 0;  // ... because of invalid samples in a row
+  std::uint64_t esc_faults = 0;    // ... because an ESC went silent
   std::uint64_t arms = 0;          // first arm and re-arms
   std::uint64_t rearms = 0;        // re-arms only
   std::uint64_t events = 0;        // state changes (the last kEventLog are kept)
@@ -95,6 +99,11 @@ class Failsafe {
   // The process is stopping (SIGINT / SIGTERM): disarmed for good, reason operator_stop, never
   // re-armed. RT-safe.
   void on_stop(std::int64_t now_ns) noexcept;
+
+  // The ESC silence failsafe's input: `fault` while an ESC is silent. Armed (or re-arming) and a
+  // fault: failsafe, reason esc_silent; while the fault lasts valid samples do not re-arm. RT-safe.
+  void set_esc_fault(bool fault, std::int64_t now_ns) noexcept;
+  bool esc_fault() const noexcept { return esc_fault_; }
 
   // No sample at now_ns (a wait ended without one): enters failsafe if the silence is longer
   // than the timeout. Returns true if it entered failsafe on this call. RT-safe.
@@ -131,6 +140,7 @@ class Failsafe {
   std::uint32_t ramp_done_ = 0;  // armed samples since the last (re-)arm, saturating
   bool ramping_ = false;         // the last arm was a re-arm: ramp applies
   bool stopped_ = false;
+  bool esc_fault_ = false;
   FailsafeCounters counters_;
   std::array<FailsafeEvent, kEventLog> events_{};
 };

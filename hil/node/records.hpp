@@ -103,8 +103,28 @@ struct PlantRecord {
   std::uint64_t commands = 0;         // commands received so far
 };
 
+// One uavcan.equipment.esc.Status as the controller received it (its non-RT bus thread,
+// hil/process/bus_services.hpp): a row of DIR/esc.csv and an EscStatus DDS sample. ESCs report
+// at their own rate (50 Hz each for the bench's emulated ones), not per control cycle.
+struct EscStatusRecord {
+  std::uint64_t seq = 0;          // +1 per status received (every ESC)
+  std::int64_t rx_ns = 0;         // CLOCK_MONOTONIC of the controller at reception [ns]
+  double t_s = 0.0;               // rx_ns since the controller's bus services started [s]
+  std::uint8_t esc_index = 0;     // the status's esc_index (RawCommand position)
+  std::uint8_t node_id = 0;       // the DroneCAN node it came from
+  std::int64_t interval_ns = 0;   // since this ESC index's previous status (0: the first)
+  double voltage_V = 0.0;
+  double current_A = 0.0;
+  double temperature_K = 0.0;
+  std::int32_t rpm = 0;
+  std::uint8_t power_rating_pct = 0;
+  std::uint32_t error_count = 0;
+  bool armed = false;             // the controller was armed when it arrived
+};
+
 static_assert(std::is_trivially_copyable_v<ControllerRecord>);
 static_assert(std::is_trivially_copyable_v<PlantRecord>);
+static_assert(std::is_trivially_copyable_v<EscStatusRecord>);
 
 // Visitors get v(name, unit, field) for every field, in CSV column order. Arrays are expanded by
 // the visitor (quaternions .w .x .y .z, vectors .x .y .z, motors .0 .. .3).
@@ -179,6 +199,24 @@ void visit_fields(R& r, V&& v) {
   v("command_armed", "1", r.command_armed);
   v("command_counter", "1", r.command_counter);
   v("commands", "1", r.commands);
+}
+
+template <class R, class V>
+requires std::is_same_v<std::remove_const_t<R>, EscStatusRecord>
+void visit_fields(R& r, V&& v) {
+  v("seq", "1", r.seq);
+  v("rx", "ns", r.rx_ns);
+  v("t", "s", r.t_s);
+  v("esc_index", "1", r.esc_index);
+  v("node_id", "1", r.node_id);
+  v("interval", "ns", r.interval_ns);
+  v("voltage", "V", r.voltage_V);
+  v("current", "A", r.current_A);
+  v("temperature", "K", r.temperature_K);
+  v("rpm", "1/min", r.rpm);
+  v("power_rating", "%", r.power_rating_pct);
+  v("error_count", "1", r.error_count);
+  v("armed", "1", r.armed);
 }
 
 }  // namespace adrc::hil

@@ -1,8 +1,13 @@
 // hil-controller's non-real-time DroneCAN services on its bus: the dynamic node-ID allocation
 // server (can::DnaServer, on by default, --no-dna) with its table in a file (default
-// LOG_DIR/dna-table.txt, --dna-table) so that an ESC gets the same ID run after run, and the
-// preflight before arming (--require-escs N): the nodes on the bus and uavcan.equipment.esc.Status
-// from ESC indices 0..N-1 within --preflight-timeout, else the run is refused (exit 4).
+// LOG_DIR/dna-table.txt, --dna-table) so that an ESC gets the same ID run after run; the
+// preflight before arming (esc actuation: every ESC index the mixer drives, --require-escs N
+// overrides, --no-esc-check none): the nodes on the bus and uavcan.equipment.esc.Status from ESC
+// indices 0..N-1 within --preflight-timeout, else the run is refused (exit 4); and (esc
+// actuation) the ESC telemetry: every esc.Status as a row of LOG_DIR/esc.csv and an EscStatus
+// DDS sample, and the silence watch while armed (hil/node/esc_watch.hpp, --esc-timeout): an
+// event on stderr and in the summary, BenchStatus counters through the EscLink, and with
+// --esc-silence-failsafe the EscLink's esc_fault flag the RT loop turns into a failsafe.
 //
 // It is its own DronecanNode (its own socket, kernel filters: Allocation, NodeStatus, esc.Status
 // and service frames addressed to it) under the controller's node ID, so it answers GetNodeInfo
@@ -15,10 +20,12 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -26,19 +33,38 @@
 #include "can/allocation_file.hpp"
 #include "can/dna_server.hpp"
 #include "can/dronecan_node.hpp"
+#include "hil/log/record_log.hpp"
 #include "hil/log/summary.hpp"
+#include "hil/node/esc_watch.hpp"
+#include "hil/node/records.hpp"
 
 namespace adrc::hil {
 
 struct BusServiceOptions {
   bool dna = true;                   // --no-dna turns the allocation server off
   std::string dna_table;             // --dna-table (empty: LOG_DIR/dna-table.txt)
-  int require_escs = 0;              // --require-escs N: ESC indices 0..N-1 must report (0: off)
+  int require_escs = -1;             // --require-escs N: ESC indices 0..N-1 must report (0: off;
+                                     // -1: the mixer's ESC count in esc actuation, 0 in torque)
+  bool esc_check = true;             // --no-esc-check: no preflight at all
   double preflight_timeout_s = 5.0;  // --preflight-timeout
+  double esc_timeout_s = 0.5;        // --esc-timeout: esc.Status silence while armed [s]
+  bool esc_silence_failsafe = false;  // --esc-silence-failsafe: such a silence is a failsafe
 };
 
 // The options on hil-controller's command line. Not RT-safe.
 void add_bus_service_options(CLI::App& app, BusServiceOptions& o);
+
+// How many ESC indices the preflight waits for: --no-esc-check 0, --require-escs N, else the
+// mixer's ESC count in esc actuation and 0 in torque actuation. Pure.
+int preflight_esc_count(const BusServiceOptions& o, bool esc_actuation, std::size_t mixer_escs);
+
+// The ESC telemetry of an esc actuation run (esc_count 0: none, torque actuation).
+struct EscTelemetryConfig {
+  std::size_t esc_count = 0;  // the mixer's ESCs, watched for silence
+  std::string csv_path;       // one row per esc.Status (hil/node/records.hpp EscStatusRecord)
+  EscLink* link = nullptr;    // shared with the RT loop (and DDS' BenchStatus); must outlive this
+  std::function<void(const EscStatusRecord&)> publish;  // EscStatus over DDS (empty: none)
+};
 
 // The table file a run uses: --dna-table, else LOG_DIR/dna-table.txt. Pure.
 std::string dna_table_path(const BusServiceOptions& o, const std::string& log_dir);
@@ -75,8 +101,9 @@ class BusServices {
  public:
   // Opens the node (throws can::SocketError), locks and loads the table (throws
   // can::AllocationFileError: another server on it, or a corrupt file). Not RT-safe.
+  // With `esc`, also the ESC telemetry (creates esc.csv: throws std::runtime_error).
   BusServices(const BusServiceOptions& options, const std::string& iface, std::uint8_t node_id,
-              const std::string& log_dir);
+              const std::string& log_dir, EscTelemetryConfig esc = {});
   ~BusServices();
   BusServices(const BusServices&) = delete;
   BusServices& operator=(const BusServices&) = delete;
@@ -91,10 +118,16 @@ class BusServices {
 
   // Allocations, counters, the table file; after stop().
   Json summary() const;
+  // The ESC telemetry and silence watch ({} without it); after stop().
+  Json esc_summary() const;
   std::uint64_t allocations() const noexcept;
 
  private:
   void on_transfer(const can::dronecan::RxTransfer& t);
+  void on_esc_status(const can::dronecan::RxTransfer& t, const can::dronecan::EscStatus& s);
+  void watch_escs(std::uint64_t now_us);
+  void publish_watch();
+  void esc_event(Json j);
   void spin(std::uint64_t max_wait_us);
 
   BusServiceOptions options_;
@@ -108,6 +141,16 @@ class BusServices {
   // What preflight() watches.
   std::vector<PreflightEsc> escs_;
   std::vector<PreflightNode> nodes_;
+  // The ESC telemetry (esc actuation).
+  EscTelemetryConfig esc_;
+  std::unique_ptr<CsvSink<EscStatusRecord>> esc_csv_;
+  std::optional<EscSilenceWatcher> watcher_;
+  std::array<std::int64_t, EscSilenceWatcher::kMaxEscs> esc_last_ns_{};
+  std::uint64_t esc_seq_ = 0;
+  std::uint64_t esc_statuses_ = 0;
+  std::uint64_t esc_events_dropped_ = 0;
+  Json esc_events_ = Json::array();
+  std::uint64_t spin_us_ = 50'000;
   std::atomic<bool> stop_{false};
   std::thread thread_;
   std::string thread_error_;

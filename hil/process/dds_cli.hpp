@@ -14,9 +14,11 @@ namespace adrc::hil {
 inline void add_dds_options(CLI::App& app, DdsOptions& o, dds::BusOptions& bus,
                             const std::string& publishes, bool references = false) {
   app.add_flag("--dds,!--no-dds", o.enabled,
-               "publish " + publishes + " and BenchStatus over DDS (default on; --no-dds: none)");
+               "publish " + publishes + (references ? ", EscStatus" : "") +
+                   " and BenchStatus over DDS (default on; --no-dds: none)");
   dds::add_bus_options(app, bus, references ? "controller" : "plant");
   o.topic_use.publish = {publishes, "BenchStatus"};
+  if (references) o.topic_use.publish.push_back("EscStatus");  // the controller's ESC telemetry
   if (references) o.topic_use.subscribe = {"AttitudeReference"};
   app.add_option("--vehicle-id", o.vehicle_id,
                  "vehicle id of the DDS samples (the controller accepts references for this id "

@@ -174,8 +174,9 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
       std::fprintf(out, "joined %zu rows (%llu samples unmatched)\n", r.join.rows.size(),
                    static_cast<unsigned long long>(r.join.unmatched));
       std::fputs(sim::metrics_summary(r.metrics).c_str(), out);
-      std::fprintf(out, "wrote %s/{log.csv,metrics.json,plant.csv,controller.csv,*-summary.json}\n",
-                   c.out_dir.c_str());
+      const bool esc_csv = std::filesystem::exists(c.out_dir + "/esc.csv");  // esc actuation
+      std::fprintf(out, "wrote %s/{log.csv,metrics.json,plant.csv,controller.csv,%s*-summary.json}\n",
+                   c.out_dir.c_str(), esc_csv ? "esc.csv," : "");
     }
   } catch (const std::exception& e) {
     std::fprintf(err, "hil-run: error: joining the logs: %s\n", e.what());

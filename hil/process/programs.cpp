@@ -166,26 +166,44 @@ ExitStatus run_controller(const ControllerProgramOptions& o, const sim::Scenario
   loop_cfg.mode = p.mode;
   // The reference input: the scenario's, until DDS brings a valid AttitudeReference.
   ReferenceMailbox reference(to_command(cfg.controller.reference));
+  // The RT loop <-> bus services link of the ESC watch (before DDS: its status thread reads it).
+  EscLink esc_link;
   // DDS first: a DDS failure is reported as such, whatever the bus.
   const std::unique_ptr<DdsNode<ControllerRecord>> dds =
       start_dds_node<ControllerRecord>(p.dds, loop_cfg.period_ns, p.mode, &reference,
                                        to_command(cfg.controller.reference), hooks.dds_writer);
   CanBus bus = CanBus::open(p.iface, BusRole::controller, p.fd);
-  // The non-RT DroneCAN services (allocation server, preflight) on their own socket and thread.
+  // The non-RT DroneCAN services (allocation server, preflight, ESC telemetry and silence
+  // watch) on their own socket and thread.
+  const bool esc_actuation = cfg.controller.actuation == control::ActuationKind::esc;
+  const int preflight_escs = preflight_esc_count(o.services, esc_actuation, cfg.esc_count);
   std::unique_ptr<BusServices> services;
   std::optional<PreflightResult> preflight;
-  if (o.services.dna || o.services.require_escs > 0) {
+  if (o.services.dna || preflight_escs > 0 || esc_actuation) {
+    EscTelemetryConfig esc;
+    if (esc_actuation) {
+      esc.esc_count = cfg.esc_count;
+      esc.csv_path = p.log_dir + "/esc.csv";
+      esc.link = &esc_link;
+      if (dds) {
+        DdsNode<ControllerRecord>* node = dds.get();
+        esc.publish = [node](const EscStatusRecord& r) { node->publish_esc(r); };
+        node->set_esc_link(&esc_link);
+      }
+    }
     services = std::make_unique<BusServices>(o.services, p.iface,
-                                             static_cast<std::uint8_t>(p.node_id), p.log_dir);
-    if (o.services.require_escs > 0) {
-      preflight = services->preflight(o.services.require_escs, o.services.preflight_timeout_s,
+                                             static_cast<std::uint8_t>(p.node_id), p.log_dir,
+                                             std::move(esc));
+    if (preflight_escs > 0) {
+      preflight = services->preflight(preflight_escs, o.services.preflight_timeout_s,
                                       [&] { return signals.requested(); });
       if (!preflight->ok) {
         if (signals.requested()) {
           std::fprintf(stderr, "hil-controller: stopped during the preflight; nothing was run\n");
           return ExitStatus::ok;
         }
-        std::fprintf(stderr, "hil-controller: error: %s\n", preflight->line(p.iface).c_str());
+        std::fprintf(stderr, "hil-controller: error: %s%s\n", preflight->line(p.iface).c_str(),
+                     o.services.require_escs < 0 ? "; --no-esc-check runs without them" : "");
         return ExitStatus::preflight_failed;
       }
       std::fprintf(stderr, "hil-controller: %s\n", preflight->line(p.iface).c_str());
@@ -197,6 +215,7 @@ ExitStatus run_controller(const ControllerProgramOptions& o, const sim::Scenario
   RecordDrain<ControllerRecord> drain(queue, {&csv});
   ControllerNode node(cfg, rt::monotonic_now_ns());
   node.set_reference_input(&reference);
+  if (esc_actuation) node.set_esc_link(&esc_link);
   ControllerLoop loop(node, bus, queue, loop_cfg);
   if (dds) loop.set_telemetry_tap(dds->tap());
 
@@ -209,13 +228,14 @@ ExitStatus run_controller(const ControllerProgramOptions& o, const sim::Scenario
   thread.join();
   info.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (services) services->stop();  // before DDS: it publishes EscStatus
   drain.stop();
   if (dds) dds->stop();
   Json summary =
       controller_summary(info, thread.report(), node, loop.result(), bus, queue.dropped());
   if (services) {
-    services->stop();
     summary["bus_services"] = services->summary();
+    if (esc_actuation) summary["esc_telemetry"] = services->esc_summary();
   }
   if (preflight) summary["preflight"] = preflight->json();
   finish(p, "controller", std::move(summary), controller_line(info, node, loop.result()),
@@ -270,10 +290,12 @@ int controller_main(int argc, char** argv, const ProgramHooks& hooks) {
       "re-arms after --rearm-samples valid samples, ramping the command from zero. SIGINT / "
       "SIGTERM: zero command and disarm on the bus, then exit 0. A non-real-time thread runs "
       "the DroneCAN node-ID allocation server for ESCs that start anonymous (--no-dna: off) and, "
-      "with --require-escs N, a preflight before anything is sent (docs/real-escs.md). Writes "
-      "DIR/controller.csv and DIR/controller-summary.json (docs/hil.md). Exit status: 0 stopped "
-      "normally, 1 a run-time failure (bus, files, DDS), 2 bad options or scenario, 4 the "
-      "preflight found an ESC missing (nothing was run).",
+      "in esc actuation, a preflight before anything is sent (esc.Status from every ESC the "
+      "mixer drives; --no-esc-check, --require-escs N), the ESC telemetry (DIR/esc.csv, DDS "
+      "EscStatus) and the ESC silence watch while armed (--esc-timeout, --esc-silence-failsafe; "
+      "docs/real-escs.md). Writes DIR/controller.csv and DIR/controller-summary.json "
+      "(docs/hil.md). Exit status: 0 stopped normally, 1 a run-time failure (bus, files, DDS), 2 "
+      "bad options or scenario, 4 the preflight found an ESC missing (nothing was run).",
       "hil-controller"};
   ControllerProgramOptions o;
   add_controller_options(app, o);

@@ -26,7 +26,7 @@ struct ControllerProgramOptions {
   ProcessOptions process;
   double duration_s = 0.0;  // --duration: stop after this long on the wall clock, 0 = on a signal
   ControllerOptions node;   // node_id, fd and mode are taken from `process`
-  BusServiceOptions services;  // --no-dna, --dna-table, --require-escs, --preflight-timeout
+  BusServiceOptions services;  // --no-dna, --dna-table, --require-escs, --no-esc-check, ...
 };
 
 struct PlantProgramOptions {

@@ -115,9 +115,9 @@ class SecureBench {
 TEST(Security, EachRoleMayDoWhatTheTableSaysAndNothingElse) {
   const dds::BusConfig bus = test_bus("table");
   const std::vector<std::string> types = {"Telemetry", "PlantTruth", "AttitudeReference",
-                                          "BenchStatus"};
+                                          "BenchStatus", "EscStatus"};
   const std::map<std::string, std::vector<std::string>> publishes = {
-      {"controller", {"Telemetry", "BenchStatus"}},
+      {"controller", {"Telemetry", "BenchStatus", "EscStatus"}},
       {"plant", {"PlantTruth", "BenchStatus"}},
       {"operator", {"AttitudeReference"}},
       {"observer", {}}};

@@ -62,7 +62,9 @@ class HilController : public ::adrc::test::VcanTest {
     return test::with_sets(
         test::program_args(HIL_CONTROLLER_EXE, test::scenario_file("paper"), iface_, log,
                            {"--actuation", act, "--no-dds", "--imu-timeout-periods",
-                            std::to_string(kTimeoutPeriods), "--rearm-samples", "50"}),
+                            std::to_string(kTimeoutPeriods), "--rearm-samples", "50",
+                            // esc: the plant, started next, brings the ESCs (slow in UML)
+                            "--preflight-timeout", "30"}),
         test::rate_overrides());
   }
 };

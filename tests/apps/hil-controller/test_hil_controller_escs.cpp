@@ -69,10 +69,12 @@ TEST_F(HilControllerEscs, AllocatesAnAnonymousNodeDuringARunAndKeepsItsIdInTheTa
   int first_id = -1;
   for (int run = 0; run < 2; ++run) {
     const std::filesystem::path log = dir / ("run" + std::to_string(run));
-    // Given hil-controller running in esc actuation with its defaults (the table of run 0 is
-    // given to run 1),
-    std::vector<std::string> more = {"--duration", "24"};
-    if (run == 1) more = {"--duration", "24", "--dna-table", (dir / "run0" / "dna-table.txt").string()};
+    // Given hil-controller running in esc actuation with its defaults but the ESC preflight (no
+    // ESC in run 1; the table of run 0 is given to run 1),
+    std::vector<std::string> more = {"--duration", "24", "--no-esc-check"};
+    if (run == 1)
+      more = {"--duration", "24", "--no-esc-check", "--dna-table",
+              (dir / "run0" / "dna-table.txt").string()};
     ChildProcess controller(controller_argv(log, more),
                             (dir / ("controller" + std::to_string(run) + ".out")).string());
     // and the plant closing the loop in run 0 (so that the RT loop's allocations are counted),
@@ -122,7 +124,7 @@ TEST_F(HilControllerEscs, AllocatesAnAnonymousNodeDuringARunAndKeepsItsIdInTheTa
 
 TEST_F(HilControllerEscs, NoDnaLeavesAnAnonymousNodeWithoutAnId) {
   const test::ScratchDir dir("ctrl-no-dna");
-  ChildProcess controller(controller_argv(dir / "c", {"--duration", "8", "--no-dna"}),
+  ChildProcess controller(controller_argv(dir / "c", {"--duration", "8", "--no-dna", "--no-esc-check"}),
                           (dir / "controller.out").string());
   auto allocatee = python_allocatee("b1b2b3b4b5b6b7b8b9babbbcbdbebf10", 5.0);
   EXPECT_FALSE(wait_for_line(*allocatee, "allocated", 7s));

@@ -1,8 +1,9 @@
-# The nodes' logic (hil/node): failsafe, ESCs, IMU checks, controller and plant node, lockstep.
+# The nodes' logic (hil/node): failsafe, ESCs, the ESC silence watch, IMU checks, controller and plant node, lockstep.
 # Links hil_node alone: no sockets, DDS, YAML or JSON.
 add_executable(test_hil_node
   test_controller_node.cpp
   test_esc_emulator.cpp
+  test_esc_watch.cpp
   test_failsafe.cpp
   test_imu_check.cpp
   test_plant_node.cpp)
