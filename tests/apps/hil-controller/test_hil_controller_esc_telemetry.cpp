@@ -25,6 +25,7 @@
 #include "child_process.hpp"
 #include "dds_test_support.hpp"
 #include "hil/log/csv.hpp"
+#include "hil/node/failsafe.hpp"
 #include "process_support.hpp"
 #include "vcan_env.hpp"
 
@@ -146,7 +147,9 @@ TEST_F(HilControllerEscTelemetry, LockstepWithThePlantsEscsPassesThePreflightInE
     const auto plant_args = plant_argv(
         dir / "p", {"--actuation", "esc", "--mode", "lockstep", "--duration", "2"});
     const auto controller_args =
-        controller_argv(dir / "c", {"--no-dds", "--mode", "lockstep", "--no-dna"});
+        // (30 s: a process takes seconds to start in User-Mode Linux)
+        controller_argv(dir / "c", {"--no-dds", "--mode", "lockstep", "--no-dna",
+                                    "--preflight-timeout", "30"});
     std::optional<ChildProcess> plant, controller;
     if (controller_first) {
       controller.emplace(controller_args, (dir / "controller.out").string());
@@ -180,6 +183,9 @@ TEST_F(HilControllerEscTelemetry, LockstepWithThePlantsEscsPassesThePreflightInE
     }
     EXPECT_EQ(indices, (std::set<int>{0, 1, 2, 3}));
     EXPECT_EQ(s["esc_telemetry"]["silences"].get<int>(), 0) << s.dump(2);
+    std::printf("lockstep, %s first: preflight passed after %.2f s, %zu esc.csv rows\n",
+                controller_first ? "controller" : "plant", s["preflight"]["waited_s"].get<double>(),
+                rows.size());
   }
 }
 
@@ -192,7 +198,9 @@ TEST_F(HilControllerEscTelemetry, AnEscThatStopsWhileArmedIsAnEventAndWithTheOpt
     for (int i = 0; i < 4; ++i) escs[i] = esc_node(dir.path(), i, 40 + i);
     ChildProcess plant(plant_argv(dir / "p", {"--actuation", "torque", "--duration", "0"}),
                        (dir / "plant.out").string());
-    std::vector<std::string> more = {"--no-dna", "--duration", "16", "--esc-timeout", "0.5",
+    // --esc-timeout 2: in User-Mode Linux the test nodes (ordinary processes on one loaded CPU)
+    // were measured pausing up to 0.78 s, which the default 0.5 s takes for silences.
+    std::vector<std::string> more = {"--no-dna", "--duration", "30", "--esc-timeout", "2",
                                      "--rearm-samples", "50"};
     if (failsafe) more.push_back("--esc-silence-failsafe");
     for (const std::string& a : dds_args()) more.push_back(a);
@@ -201,7 +209,7 @@ TEST_F(HilControllerEscTelemetry, AnEscThatStopsWhileArmedIsAnEventAndWithTheOpt
     ::adrc::test::Child echo(
         [&] {
           std::vector<std::string> a = {HIL_TELEMETRY_EXE, "echo", "--topics", "esc,status",
-                                        "--rate", "4", "--duration", "18", "--timeout", "30"};
+                                        "--rate", "4", "--duration", "32", "--timeout", "30"};
           for (const std::string& s : dds_args()) a.push_back(s);
           return a;
         }(),
@@ -212,32 +220,33 @@ TEST_F(HilControllerEscTelemetry, AnEscThatStopsWhileArmedIsAnEventAndWithTheOpt
     escs[2]->signal(SIGKILL);
     escs[2]->wait(5s);
     // then the controller says so once,
-    ASSERT_TRUE(wait_for_text(out, "ESC 2 (node 42) is silent", 10s)) << test::read_text(out);
+    ASSERT_TRUE(wait_for_text(out, "ESC 2 (node 42) is silent", 15s)) << test::read_text(out);
     std::this_thread::sleep_for(2s);
     // and when it comes back, that it reports again.
     escs[2] = esc_node(dir.path(), 2, 42);
-    EXPECT_TRUE(wait_for_text(out, "ESC 2 (node 42) reports again", 15s)) << test::read_text(out);
-    const std::optional<int> code = controller.wait_for(40s);
+    EXPECT_TRUE(wait_for_text(out, "ESC 2 (node 42) reports again", 25s)) << test::read_text(out);
+    const std::optional<int> code = controller.wait_for(60s);
     ASSERT_TRUE(code);
     const std::string text = test::read_text(out);
     EXPECT_EQ(*code, 0) << text;
     plant.signal(SIGTERM);
     EXPECT_EQ(plant.wait_for(10s).value_or(-1), 0) << test::read_text(dir / "plant.out");
-    EXPECT_EQ(echo.wait(30s), 0) << test::read_file((dir / "echo.err").string());
+    EXPECT_EQ(echo.wait(30s), 0) << test::read_text((dir / "echo.err").string());
 
     // The summary counts one episode of ESC 2, longer than the timeout,
     const Json s = read_json(dir / "c" / "controller-summary.json");
     const Json& e = s["esc_telemetry"];
     EXPECT_EQ(e["silences"].get<int>(), 1) << e.dump(2);
     EXPECT_EQ(e["escs"][2]["silences"].get<int>(), 1) << e.dump(2);
-    EXPECT_GT(e["escs"][2]["longest_silence_s"].get<double>(), 0.5) << e.dump(2);
+    EXPECT_GT(e["escs"][2]["longest_silence_s"].get<double>(), 2.0) << e.dump(2);
     for (int i : {0, 1, 3}) EXPECT_EQ(e["escs"][i]["silences"].get<int>(), 0) << e.dump(2);
     ASSERT_GE(e["events"].size(), 2u) << e.dump(2);
     EXPECT_EQ(e["events"][0]["event"], "silent") << e.dump(2);
     EXPECT_EQ(e["events"][1]["event"], "back") << e.dump(2);
     EXPECT_EQ(text.find("is silent", text.find("is silent") + 1), std::string::npos)
         << "one line per episode\n" << text;
-    // a failsafe only with the option (reason esc_silent in the log), re-armed after it,
+    // a failsafe only with the option (reason esc_silent in the log), re-armed after it (the
+    // sandbox's load may add IMU-timeout failsafes: they are not counted here),
     const Json& fs = s["failsafe"];
     const std::vector<ControllerRecord> log = test::read_controller_log(dir / "c");
     std::size_t esc_failsafe_rows = 0;
@@ -245,13 +254,13 @@ TEST_F(HilControllerEscTelemetry, AnEscThatStopsWhileArmedIsAnEventAndWithTheOpt
       esc_failsafe_rows += r.failsafe == static_cast<std::uint8_t>(FailsafeReason::esc_silent);
     if (failsafe) {
       EXPECT_EQ(fs["esc_faults"].get<int>(), 1) << fs.dump(2);
-      EXPECT_EQ(fs["failsafes"].get<int>(), 1) << fs.dump(2);
       EXPECT_GE(fs["rearms"].get<int>(), 1) << fs.dump(2);
       EXPECT_GT(esc_failsafe_rows, 0u);
       EXPECT_NE(text.find("; failsafe"), std::string::npos) << text;
     } else {
-      EXPECT_EQ(fs["failsafes"].get<int>(), 0) << fs.dump(2);
+      EXPECT_EQ(fs["esc_faults"].get<int>(), 0) << fs.dump(2);
       EXPECT_EQ(esc_failsafe_rows, 0u);
+      EXPECT_EQ(text.find("; failsafe"), std::string::npos) << text;
     }
     // esc.csv has every ESC's statuses from its node, about 20 Hz each,
     const std::vector<EscStatusRecord> rows = read_esc_csv(dir / "c");
@@ -264,7 +273,7 @@ TEST_F(HilControllerEscTelemetry, AnEscThatStopsWhileArmedIsAnEventAndWithTheOpt
     for (int i : {0, 1, 3}) EXPECT_GT(per_index[i], 100u) << i;  // > 5 s of 20 Hz
     EXPECT_EQ(e["rows"].get<std::size_t>(), rows.size()) << e.dump(2);
     // and over DDS: EscStatus of every ESC, BenchStatus with the episode counted.
-    const std::string echo_out = test::read_file((dir / "echo.out").string());
+    const std::string echo_out = test::read_text((dir / "echo.out").string());
     for (int i = 0; i < 4; ++i) {
       EXPECT_NE(echo_out.find("EscStatus v1 ESC " + std::to_string(i) + " (node " +
                               std::to_string(40 + i) + ")"),
@@ -273,6 +282,10 @@ TEST_F(HilControllerEscTelemetry, AnEscThatStopsWhileArmedIsAnEventAndWithTheOpt
     }
     EXPECT_NE(echo_out.find("esc_silences=1"), std::string::npos) << echo_out;
     EXPECT_EQ(s["dds"]["esc_status_written"].get<std::size_t>(), rows.size()) << s["dds"].dump(2);
+    std::printf("%s: ESC 2 silent %.2f s; %zu esc.csv rows; failsafes %d, re-arms %d\n",
+                failsafe ? "--esc-silence-failsafe" : "event only",
+                e["escs"][2]["longest_silence_s"].get<double>(), rows.size(),
+                fs["failsafes"].get<int>(), fs["rearms"].get<int>());
   }
 }
 
