@@ -97,12 +97,43 @@ TEST(DdsBridge, FailsafeReasonsKeepTheirWireValues) {
       {FailsafeReason::none, adrc_msg_FAILSAFE_NONE},
       {FailsafeReason::imu_timeout, adrc_msg_FAILSAFE_IMU_TIMEOUT},
       {FailsafeReason::imu_invalid, adrc_msg_FAILSAFE_IMU_INVALID},
+      {FailsafeReason::esc_silent, adrc_msg_FAILSAFE_ESC_FAULT},
       {FailsafeReason::operator_stop, adrc_msg_FAILSAFE_OPERATOR}};
   for (const auto& [reason, wire] : table) {
     ControllerRecord r;
     r.failsafe = static_cast<std::uint8_t>(reason);
     EXPECT_EQ(to_telemetry(r, 1, 0).failsafe, wire) << to_string(reason);
   }
+}
+
+TEST(DdsBridge, EscStatusCarriesEveryFieldOfTheRecordKeyedByVehicleAndIndex) {
+  EscStatusRecord r;
+  r.seq = 99;  // the record's own count; the sample's seq is the publisher's
+  r.rx_ns = 123'456'789;
+  r.esc_index = 3;
+  r.node_id = 23;
+  r.interval_ns = 20'000'000;
+  r.voltage_V = 16.8;
+  r.current_A = 2.5;
+  r.temperature_K = 301.25;
+  r.rpm = -4242;
+  r.power_rating_pct = 41;
+  r.error_count = 7;
+  r.armed = true;
+  const dds::EscStatus e = to_esc_status(r, 5, 12);
+  EXPECT_EQ(e.vehicle_id, 5);
+  EXPECT_EQ(e.esc_index, 3);
+  EXPECT_EQ(e.seq, 12u);
+  EXPECT_EQ(e.stamp_ns, 123'456'789);
+  EXPECT_EQ(e.interval_ns, 20'000'000);
+  EXPECT_EQ(e.node_id, 23);
+  EXPECT_FLOAT_EQ(e.voltage_V, 16.8f);
+  EXPECT_FLOAT_EQ(e.current_A, 2.5f);
+  EXPECT_FLOAT_EQ(e.temperature_K, 301.25f);
+  EXPECT_EQ(e.rpm, -4242);
+  EXPECT_EQ(e.power_rating_pct, 41);
+  EXPECT_EQ(e.error_count, 7u);
+  EXPECT_TRUE(e.armed);
 }
 
 TEST(DdsBridge, TruthIsStampedWhenItsImuSampleGoesOut) {
