@@ -440,10 +440,11 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
   }
   write_report(c, out, err);
   if (!c.quiet) {
+    const bool esc_csv = std::filesystem::exists(c.out_dir + "/esc.csv");  // esc actuation
     std::fprintf(out,
-                 "wrote %s/{log.csv,metrics.json,junit.xml,plant.csv,controller.csv,"
+                 "wrote %s/{log.csv,metrics.json,junit.xml,plant.csv,controller.csv,%s"
                  "*-summary.json%s}\n",
-                 c.out_dir.c_str(), c.report ? ",report.html" : "");
+                 c.out_dir.c_str(), esc_csv ? "esc.csv," : "", c.report ? ",report.html" : "");
   }
   if (status != 0) return status;
   if (!v.completed) {
