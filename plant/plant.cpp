@@ -94,6 +94,10 @@ Plant::Plant(const PlantConfig& config) : config_(config), imu_(config.imu) {
   if (config.actuation.thrust_N) {
     validate::in_range("actuation.thrust_N", *config.actuation.thrust_N, 0.0, 1e4);
   }
+  external_escs_ = esc && config.actuation.escs == EscSource::external;
+  if (!esc && config.actuation.escs != EscSource::emulated) {
+    validate::fail("actuation.escs", "external", "emulated in torque mode: only ESCs report a speed");
+  }
   const double status_hz = config.actuation.esc_status_rate_hz;
   if (!esc && status_hz != 0.0) {
     validate::fail("actuation.esc_status_rate_hz", validate::to_string(status_hz),
@@ -167,7 +171,14 @@ Plant::Plant(const PlantConfig& config) : config_(config), imu_(config.imu) {
       validate::in_range("initial.esc_command_raw" + idx, raw[i], 0.0, control::kEscRawMax);
       x_(kMotor + static_cast<int>(i)) = speeds[i];
     }
-    set_esc_command(raw);
+    if (external_escs_) {
+      // Until the ESCs report, the motors hold the initial speeds (and the torque they give).
+      for (std::size_t i = 0; i < 4; ++i) motor_target_rad_s_[i] = speeds[i];
+      commanded_B_Nm_ = held_motor_torque();
+      refresh();
+    } else {
+      set_esc_command(raw);
+    }
   } else {
     set_torque_command(Vec3::Zero());
   }
@@ -206,8 +217,43 @@ void Plant::set_torque_command(const Vec3& torque_B_Nm) noexcept {
   refresh();
 }
 
+Vec3 Plant::held_motor_torque() const noexcept {
+  Eigen::Vector4d f;
+  for (int i = 0; i < 4; ++i) {
+    f(i) = control::motor_thrust_from_speed(motor_target_rad_s_[static_cast<std::size_t>(i)],
+                                            config_.vehicle.motor);
+  }
+  return allocation_.topRows<3>() * f;
+}
+
+void Plant::set_measured_motor_speed(std::size_t motor, double speed_rad_s) noexcept {
+  if (!external_escs_ || motor >= 4) {
+    ++counters_.wrong_mode_commands;
+    return;
+  }
+  if (!std::isfinite(speed_rad_s)) {
+    ++counters_.rejected_motor_speeds;
+    return;
+  }
+  const double w_max = config_.vehicle.motor.w_max_rad_s;
+  const double w = std::clamp(speed_rad_s, 0.0, w_max);
+  if (w != speed_rad_s) ++counters_.clamped_motor_speeds;
+  const int k = kMotor + static_cast<int>(motor);
+  if (measured_[motor] && t_s_ > measured_t_s_[motor]) {
+    const double interval_s = t_s_ - measured_t_s_[motor];
+    reaction_accel_rad_s2_[motor] = (w - x_(k)) / interval_s;
+    reaction_until_s_[motor] = t_s_ + interval_s;
+  }
+  measured_[motor] = true;
+  measured_t_s_[motor] = t_s_;
+  x_(k) = w;
+  motor_target_rad_s_[motor] = w;
+  commanded_B_Nm_ = held_motor_torque();  // Gamma the measured speeds give
+  refresh();
+}
+
 void Plant::set_esc_command(const std::array<int, 4>& raw) noexcept {
-  if (config_.actuation.mode != ActuationMode::esc) {
+  if (config_.actuation.mode != ActuationMode::esc || external_escs_) {
     ++counters_.wrong_mode_commands;
     return;
   }
@@ -279,9 +325,16 @@ void Plant::model_torque(std::size_t i, const StateVector& x) noexcept {
     for (int i = 0; i < 4; ++i) {
       const double spin = v.geometry.spin[static_cast<std::size_t>(i)];
       const double speed = std::max(x(kMotor + i), 0.0);
-      const double accel =
-          (motor_target_rad_s_[static_cast<std::size_t>(i)] - x(kMotor + i)) / v.motor.tau_motor_s;
-      dx(kMotor + i) = accel;
+      const std::size_t m = static_cast<std::size_t>(i);
+      double accel = 0.0;
+      if (external_escs_) {
+        // Held between reports; the reaction of the last measured change, for its interval.
+        dx(kMotor + i) = 0.0;
+        if (t_s < reaction_until_s_[m]) accel = reaction_accel_rad_s2_[m];
+      } else {
+        accel = (motor_target_rad_s_[m] - x(kMotor + i)) / v.motor.tau_motor_s;
+        dx(kMotor + i) = accel;
+      }
       f(i) = control::motor_thrust_from_speed(speed, v.motor);
       rotor_momentum += spin * v.rotor_inertia_kgm2 * speed;
       rotor_momentum_dot += spin * v.rotor_inertia_kgm2 * accel;

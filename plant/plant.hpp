@@ -67,6 +67,8 @@ struct PlantCounters {
   std::uint64_t rejected_torque_commands = 0;  // a non-finite component: command ignored
   std::uint64_t clamped_torque_commands = 0;   // beyond vehicle.torque_limit_B_Nm
   std::uint64_t clamped_esc_values = 0;        // RawCommand values outside 0..8191
+  std::uint64_t rejected_motor_speeds = 0;     // external ESCs: a non-finite speed, ignored
+  std::uint64_t clamped_motor_speeds = 0;      // external ESCs: outside [0, w_max], clamped
   std::uint64_t wrong_mode_commands = 0;       // torque command in esc mode or vice versa
   std::uint64_t rejected_steps = 0;            // dt not finite or <= 0
   std::uint64_t clamped_steps = 0;             // dt > kMaxStepS
@@ -90,6 +92,12 @@ class Plant {
   // Esc mode: RawCommand values per ESC index (control/vehicle.hpp numbering); negatives are
   // clamped to 0 (forward-only ESCs), values above 8191 to 8191. RT-safe.
   void set_esc_command(const std::array<int, 4>& raw) noexcept;
+  // Esc mode with external ESCs (actuation.escs): motor i's speed as its ESC measured it [rad/s],
+  // held from now until the next one; clamped to [0, w_max] (counted), non-finite ignored
+  // (counted); a RawCommand (set_esc_command) is then counted as wrong_mode. The motor's speed
+  // change since its last report turns the rotor's reaction torque on for as long as the last
+  // report interval (the momentum the rotor exchanged, one report late). RT-safe.
+  void set_measured_motor_speed(std::size_t motor, double speed_rad_s) noexcept;
 
   // Advances by dt_s [s] in RK4 sub-steps of at most config.integrator_step_s, split at every
   // model event (payload, step, gust sample). dt <= 0 or non-finite: ignored (counted);
@@ -139,6 +147,7 @@ class Plant {
   void factorise(const Mat3& J_total) noexcept;  // llt_ of J_total, unless it has it already
   double next_event_s(double t_s) const noexcept;
   void refresh() noexcept;
+  Vec3 held_motor_torque() const noexcept;  // Gamma of the held motor speeds at steady state
   std::span<const double> own(const StateVector& x, std::size_t i) const noexcept;
   std::span<double> own(StateVector& x, std::size_t i) const noexcept;
 
@@ -167,6 +176,12 @@ class Plant {
   MassProperties mass_;
   Vec3 commanded_B_Nm_ = Vec3::Zero();
   std::array<double, 4> motor_target_rad_s_{};
+  // External ESCs: the rotor acceleration estimated from the last two reports, applied until.
+  bool external_escs_ = false;
+  std::array<double, 4> measured_t_s_{};
+  std::array<bool, 4> measured_{};
+  std::array<double, 4> reaction_accel_rad_s2_{};
+  std::array<double, 4> reaction_until_s_{};
   PlantState state_;
   TorqueBreakdown torques_;
   PlantCounters counters_;

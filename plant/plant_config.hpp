@@ -20,8 +20,16 @@ enum class ActuationMode {
   esc,     // four ESCs take RawCommand values; motor lag, k_f w^2, k_m w^2, rotor inertia
 };
 
+// Esc mode: where the motor speeds come from.
+enum class EscSource {
+  emulated,  // the plant's motor model: a first-order lag to the held command's steady speed
+  external,  // real ESCs: the speed each reports (esc.Status rpm), Plant::set_measured_motor_speed;
+             // held between reports, thrust and drag from vehicle.motor (hil-plant only)
+};
+
 struct ActuationConfig {
   ActuationMode mode = ActuationMode::torque;
+  EscSource escs = EscSource::emulated;  // esc mode only
   // Collective thrust T in torque mode [N]; nullopt: hover, total mass * g (follows payloads).
   // In esc mode T is the sum of the motor thrusts.
   std::optional<double> thrust_N;

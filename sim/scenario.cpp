@@ -328,6 +328,9 @@ Parsed read_document(YamlSource& src, const YAML::Node& root) {
   MapReader actuation = doc.map("actuation");
   actuation.get_enum(
       "mode", mode, {{"torque", plant::ActuationMode::torque}, {"esc", plant::ActuationMode::esc}});
+  actuation.get_enum("escs", s.plant.actuation.escs,
+                     {{"emulated", plant::EscSource::emulated},
+                      {"external", plant::EscSource::external}});
   actuation.get("thrust_N", p.thrust_N);
   actuation.get("esc_status_rate_hz", s.plant.actuation.esc_status_rate_hz);
   actuation.finish();

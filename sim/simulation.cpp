@@ -2,11 +2,19 @@
 
 #include <chrono>
 
+#include "common/config_error.hpp"
+
 namespace adrc::sim {
 
 namespace {
 
 ScenarioConfig with_rates(ScenarioConfig s) {
+  if (s.plant.actuation.escs == plant::EscSource::external) {
+    // Offline there are no ESCs to measure: the motors would hold their initial speeds.
+    throw ConfigError({s.source, "actuation.escs", -1, "external",
+                       "emulated offline (external ESCs need hil-plant --escs external on a bus)",
+                       ""});
+  }
   apply_rates(s);
   return s;
 }

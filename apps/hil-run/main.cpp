@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   adrc::hil::add_mode_option(app, c.mode, "realtime (wall clock) or lockstep (sample by sample)");
   app.add_option("--out,-o", c.out_dir, "run folder (created)")->capture_default_str();
   adrc::hil::add_actuation_option(app, c.actuation);
+  adrc::hil::add_escs_option(app, c.escs);
   app.add_flag("--fd", c.fd, "CAN FD bench frames (the interface must be FD capable)");
   app.add_option("--set", c.overrides, "override a scenario value, PATH=VALUE (repeatable)");
   app.add_option("--plant-arg", c.plant_args, "an extra argument for hil-plant (repeatable)")

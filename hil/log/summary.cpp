@@ -170,6 +170,14 @@ Json plant_summary(const RunInfo& info, const rt::RtSetupReport& report, const P
   Json j = run_info_json(info);
   j["status"] = to_string(loop.status);
   if (loop.status == PlantLoopStatus::lockstep_timeout) j["failed_step"] = loop.failed_step;
+  if (loop.status == PlantLoopStatus::esc_silent) {
+    const EscSilence& e = loop.esc_silence;
+    j["failed_esc"] = Json{{"esc_index", e.esc_index},
+                           {"silent_s", static_cast<double>(e.silent_ns) * 1e-9},
+                           {"at_plant_time_s", static_cast<double>(e.at_ns) * 1e-9},
+                           {"never_reported", e.never_reported},
+                           {"last_node_id", e.last_node_id}};
+  }
   j["rt"] = rt_json(report);
   j["allocations"] = allocations_json(loop.allocations_counted, loop.allocations,
                                       loop.steps - loop.counted_steps, loop.counted_steps, "steps");
@@ -191,6 +199,8 @@ Json plant_summary(const RunInfo& info, const rt::RtSetupReport& report, const P
   n["torque_timeouts"] = c.torque_timeouts;
   n["esc_status_sent"] = c.esc_status_sent;
   n["node_status_sent"] = c.node_status_sent;
+  n["esc_status_received"] = c.esc_status_received;
+  n["esc_status_ignored"] = c.esc_status_ignored;
   n["records"] = loop.records;
   n["records_dropped"] = records_dropped;
   j["node"] = n;
@@ -206,6 +216,27 @@ Json plant_summary(const RunInfo& info, const rt::RtSetupReport& report, const P
                        {"disarms", e.disarms}});
   }
   j["escs"] = esc;
+  j["esc_source"] = node.external_escs() ? "external" : "emulated";
+  if (node.external_escs()) {
+    // What the real ESCs reported: the motor speeds of this run came from these.
+    Json ext = Json::array();
+    for (std::size_t i = 0; i < node.escs().config().count; ++i) {
+      const ExternalEscState& e = node.external_esc(i);
+      ext.push_back(Json{{"index", i},
+                         {"node_id", e.node_id},
+                         {"statuses", e.statuses},
+                         {"late", e.late},
+                         {"stale_steps", e.stale_steps},
+                         {"max_gap_s", static_cast<double>(e.max_gap_ns) * 1e-9},
+                         {"last_rpm", e.last_rpm},
+                         {"last_plant_time_s",
+                          e.last_ns < 0 ? Json(nullptr) : Json(static_cast<double>(e.last_ns) * 1e-9)}});
+    }
+    j["external_escs"] = ext;
+    j["external_esc_config"] = Json{
+        {"late_s", static_cast<double>(node.config().esc_status_late_ns) * 1e-9},
+        {"silence_timeout_s", static_cast<double>(node.config().esc_silence_timeout_ns) * 1e-9}};
+  }
   Json ls;
   ls["matched"] = loop.lockstep.matched;
   ls["stale"] = loop.lockstep.stale;
@@ -216,6 +247,8 @@ Json plant_summary(const RunInfo& info, const rt::RtSetupReport& report, const P
   j["plant"] = Json{{"rejected_torque_commands", pc.rejected_torque_commands},
                     {"clamped_torque_commands", pc.clamped_torque_commands},
                     {"clamped_esc_values", pc.clamped_esc_values},
+                    {"rejected_motor_speeds", pc.rejected_motor_speeds},
+                    {"clamped_motor_speeds", pc.clamped_motor_speeds},
                     {"non_finite_steps", pc.non_finite_steps}};
   j["bus"] = bus_json(bus, node.dispatcher(), node.sender());
   return j;
@@ -257,7 +290,21 @@ std::string plant_line(const RunInfo& info, const PlantNode& node, const PlantLo
       loop.allocations_counted ? "" : "(not counted) ",
       static_cast<unsigned long long>(loop.allocations), ms(w.p50_ns).c_str(),
       ms(w.max_ns).c_str());
-  return buf;
+  std::string line = buf;
+  if (node.external_escs()) {
+    std::uint64_t late = 0;
+    std::uint64_t stale = 0;
+    for (std::size_t i = 0; i < node.escs().config().count; ++i) {
+      late += node.external_esc(i).late;
+      stale += node.external_esc(i).stale_steps;
+    }
+    std::snprintf(buf, sizeof buf,
+                  ", external ESCs: %llu esc.Status (%llu late), %llu steps on a stale speed",
+                  static_cast<unsigned long long>(node.counters().esc_status_received),
+                  static_cast<unsigned long long>(late), static_cast<unsigned long long>(stale));
+    line += buf;
+  }
+  return line;
 }
 
 void write_json(const std::string& path, const Json& json) {

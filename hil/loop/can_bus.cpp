@@ -29,6 +29,11 @@ can::Options bus_options(BusRole role, bool fd) {
     o.filters = {bench_id(bench::kImuRateId), bench_id(bench::kImuAttitudeId),
                  bench_id(bench::kImuFdId), dronecan_message_filter(dc::EscStatus::kDataTypeId),
                  dronecan_message_filter(dc::NodeStatus::kDataTypeId)};
+  } else if (role == BusRole::plant_external_escs) {
+    o.filters = {bench_id(bench::kTorqueCommandId), bench_id(bench::kTorqueCommandFdId),
+                 dronecan_message_filter(dc::EscStatus::kDataTypeId),
+                 dronecan_message_filter(dc::ArmingStatus::kDataTypeId),
+                 dronecan_message_filter(dc::NodeStatus::kDataTypeId)};
   } else {
     o.filters = {bench_id(bench::kTorqueCommandId), bench_id(bench::kTorqueCommandFdId),
                  dronecan_message_filter(dc::RawCommand::kDataTypeId),

@@ -6,6 +6,8 @@
 //                        uavcan.equipment.esc.Status, uavcan.protocol.NodeStatus
 //   plant receives       bench commands (TorqueCommand 0x0C0, TorqueCommandFd 0x0C8),
 //                        esc.RawCommand, safety.ArmingStatus, NodeStatus
+//   plant with external  bench commands, ArmingStatus, NodeStatus and the real ESCs'
+//   ESCs receives        esc.Status (not RawCommand: the ESCs take it, the plant does not)
 //
 // The lean path of a real-time loop (docs/benchmarks.md, "system calls per cycle"): receive()
 // reads every frame already queued in one recvmmsg and hands them out one by one; once the queue
@@ -23,7 +25,7 @@
 
 namespace adrc::hil {
 
-enum class BusRole : std::uint8_t { controller, plant };
+enum class BusRole : std::uint8_t { controller, plant, plant_external_escs };
 
 // The socket options of a role: its filters, CAN FD on or off, kernel timestamps. Pure.
 can::Options bus_options(BusRole role, bool fd);

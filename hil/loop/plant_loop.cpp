@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "common/config_error.hpp"
 #include "hil/loop/record_push.hpp"
 #include "rt/clock.hpp"
 
@@ -17,6 +18,8 @@ const char* to_string(PlantLoopStatus s) noexcept {
       return "no_controller";
     case PlantLoopStatus::lockstep_timeout:
       return "lockstep_timeout";
+    case PlantLoopStatus::esc_silent:
+      return "esc_silent";
   }
   return "?";
 }
@@ -30,7 +33,12 @@ PlantLoop::PlantLoop(PlantNode& node, CanBus& bus, rt::SpscQueue<PlantRecord>& r
       period_s_(static_cast<double>(config.period_ns) * 1e-9),
       timer_(config.period_ns),
       matcher_(node.config().plant.actuation.mode == plant::ActuationMode::esc,
-               node.config().fd ? 32 : 8) {}
+               node.config().fd ? 32 : 8) {
+  if (config.mode == RunMode::lockstep && node.external_escs()) {
+    throw ConfigError({"PlantLoop", "mode", -1, "lockstep",
+                       "realtime with external ESCs (real ESCs run on the wall clock)", ""});
+  }
+}
 
 bool PlantLoop::done() const noexcept {
   if (config_.steps != 0 && result_.steps >= config_.steps) return true;
@@ -42,6 +50,7 @@ void PlantLoop::run(const rt::StopFlag& stop) noexcept {
   if (config_.wait_for_controller && !wait_for_controller(stop)) return;
   result_.started_ns = rt::monotonic_now_ns();
   if (config_.mode == RunMode::lockstep) {
+    node_.restart_esc_status_schedule();  // from the wall clock (waiting) to plant time
     run_lockstep(stop);
   } else {
     run_realtime(stop);
@@ -138,6 +147,12 @@ void PlantLoop::run_realtime(const rt::StopFlag& stop) noexcept {
     rec_.skipped_periods = w.skipped_periods;
     finish_step(period_s_ * static_cast<double>(1 + w.skipped_periods), w.woke_ns);
     node_.housekeeping(w.woke_ns, tx_);  // goes out with the next IMU sample
+    if (const std::optional<EscSilence> silent = node_.esc_silence()) {
+      result_.esc_silence = *silent;
+      result_.status = PlantLoopStatus::esc_silent;
+      if (!tx_.empty()) bus_.send(tx_);
+      return;
+    }
   }
   if (!tx_.empty()) bus_.send(tx_);
   result_.status = done() ? PlantLoopStatus::finished : PlantLoopStatus::stopped;
@@ -198,7 +213,9 @@ void PlantLoop::run_lockstep(const rt::StopFlag& stop) noexcept {
       }
     }
     finish_step(period_s_, now_ns);
-    node_.housekeeping(now_ns, tx_);  // goes out with the next IMU sample
+    // Goes out with the next IMU sample: esc.Status at its rate of plant time (the ESCs are part
+    // of the simulated vehicle), NodeStatus on the wall clock (the bus's liveness, 1 Hz).
+    node_.housekeeping(node_.plant_time_ns(), now_ns, tx_);
   }
   if (!tx_.empty()) bus_.send(tx_);
   result_.status = PlantLoopStatus::finished;

@@ -6,12 +6,15 @@
 //           plant by the elapsed periods (one, or more after an overrun, so plant time keeps to
 //           the wall clock), push the truth record, send the due esc.Status / NodeStatus.
 //           A command answering sample k thus applies from the wake-up after it arrives: one
-//           period of transport delay, as on a real bench.
+//           period of transport delay, as on a real bench. With external ESCs
+//           (PlantNode::external_escs()) the run ends with status esc_silent as soon as one
+//           ESC's esc.Status stays away longer than the node's esc_silence_timeout_ns.
 // lockstep  send IMU sample k, wait for the command that answers it (hil/node/lockstep.hpp), apply
 // it,
 //           step one period, repeat: the run does not depend on timing at all. No answer within
 //           `lockstep_timeout_ns`: sample k is sent again, up to `lockstep_retries` times; then
 //           the run ends with status lockstep_timeout (an error, with the step in the result).
+//           Not with external ESCs: they run on the wall clock (the constructor refuses it).
 //
 // Both first wait for the controller (any frame from its node ID, or a bench command) unless
 // `wait_for_controller` is off, up to `start_timeout_ns`: the plant's t = 0 is when the
@@ -56,6 +59,7 @@ enum class PlantLoopStatus : std::uint8_t {
   stopped,           // stop requested
   no_controller,     // the controller never appeared within start_timeout_ns
   lockstep_timeout,  // a sample stayed unanswered after every retry
+  esc_silent,        // external ESCs: one sent no esc.Status for too long (result.esc_silence)
 };
 const char* to_string(PlantLoopStatus s) noexcept;
 
@@ -67,6 +71,7 @@ struct PlantLoopResult {
   std::uint64_t frames_received = 0;
   std::uint64_t lockstep_resends = 0;
   std::uint64_t failed_step = 0;  // lockstep_timeout: the sample left unanswered
+  EscSilence esc_silence;         // esc_silent: which ESC, for how long
   std::int64_t started_ns = 0;    // CLOCK_MONOTONIC when the controller was seen
   LockstepCounters lockstep;
   bool allocations_counted = false;
@@ -76,6 +81,7 @@ struct PlantLoopResult {
 
 class PlantLoop {
  public:
+  // Throws ConfigError for lockstep with external ESCs. Not RT-safe.
   PlantLoop(PlantNode& node, CanBus& bus, rt::SpscQueue<PlantRecord>& records,
             const PlantLoopConfig& config);
 

@@ -49,6 +49,9 @@ void PlantNodeConfig::validate() const {
   require_range(kOwner, "esc_status_rate_hz", esc_status_rate_hz, 1.0, 1000.0, "Hz");
   require_range(kOwner, "node_status_rate_hz", node_status_rate_hz, 1.0, 1000.0, "Hz");
   require_range(kOwner, "battery_voltage_V", battery_voltage_V, 0.1, 100.0, "V");
+  require_range(kOwner, "esc_status_late_ns", esc_status_late_ns, 1'000'000, 10'000'000'000);
+  require_range(kOwner, "esc_silence_timeout_ns", esc_silence_timeout_ns, 1'000'000,
+                60'000'000'000);
   esc.validate();
 }
 
@@ -60,6 +63,7 @@ PlantNode::PlantNode(const PlantNodeConfig& config)
       escs_(config_.esc),
       dronecan_(config_.node_id),
       esc_mode_(config_.plant.actuation.mode == plant::ActuationMode::esc),
+      external_escs_(esc_mode_ && config_.plant.actuation.escs == plant::EscSource::external),
       status_period_ns_(std::llround(1e9 / config_.esc_status_rate_hz)),
       node_status_period_ns_(std::llround(1e9 / config_.node_status_rate_hz)) {}
 
@@ -106,7 +110,9 @@ PlantRx PlantNode::on_frame(const can::Frame& frame, std::int64_t now_ns) noexce
     rx.kind = PlantRx::Kind::raw_command;
     ++counters_.raw_commands;
     ++commands_;
-    escs_.on_raw_command(*cmd, now_ns);
+    if (!external_escs_) escs_.on_raw_command(*cmd, now_ns);  // real ESCs take it themselves
+  } else if (const auto* st = std::get_if<dc::EscStatus>(&ev.dronecan)) {
+    if (external_escs_) on_external_status(*st, ev.source_node, now_ns);
   } else if (const auto* a = std::get_if<dc::ArmingStatus>(&ev.dronecan)) {
     rx.kind = PlantRx::Kind::arming_status;
     ++counters_.arming_status;
@@ -138,7 +144,53 @@ bool PlantNode::poll_imu(TxBatch& tx, std::uint64_t timestamp_us) noexcept {
   return true;
 }
 
+void PlantNode::on_external_status(const dc::EscStatus& st, std::uint8_t source,
+                                   std::int64_t now_ns) noexcept {
+  ++counters_.esc_status_received;
+  if (st.esc_index >= config_.esc.count) {
+    ++counters_.esc_status_ignored;
+    return;
+  }
+  ExternalEscState& e = external_[st.esc_index];
+  const std::int64_t gap_ns = now_ns - std::max<std::int64_t>(e.last_ns, 0);
+  if (gap_ns > config_.esc_status_late_ns) ++e.late;
+  e.max_gap_ns = std::max(e.max_gap_ns, gap_ns);
+  e.last_ns = now_ns;
+  e.last_rpm = st.rpm;
+  e.node_id = source;
+  ++e.statuses;
+  plant_.set_measured_motor_speed(st.esc_index,
+                                  static_cast<double>(st.rpm) * (2.0 * std::numbers::pi / 60.0));
+}
+
+void PlantNode::count_stale_reports() noexcept {
+  const std::int64_t now_ns = plant_time_ns();
+  for (std::size_t i = 0; i < config_.esc.count; ++i) {
+    ExternalEscState& e = external_[i];
+    if (now_ns - std::max<std::int64_t>(e.last_ns, 0) > config_.esc_status_late_ns) {
+      ++e.stale_steps;
+    }
+  }
+}
+
+std::optional<EscSilence> PlantNode::esc_silence() const noexcept {
+  if (!external_escs_) return std::nullopt;
+  const std::int64_t now_ns = plant_time_ns();
+  for (std::size_t i = 0; i < config_.esc.count; ++i) {
+    const ExternalEscState& e = external_[i];
+    const std::int64_t silent_ns = now_ns - std::max<std::int64_t>(e.last_ns, 0);
+    if (silent_ns > config_.esc_silence_timeout_ns) {
+      return EscSilence{i, silent_ns, now_ns, e.last_ns < 0, e.node_id};
+    }
+  }
+  return std::nullopt;
+}
+
 void PlantNode::apply_command(std::int64_t now_ns) noexcept {
+  if (external_escs_) {
+    count_stale_reports();  // the speeds are the ESCs' reports (on_frame); nothing to apply
+    return;
+  }
   if (esc_mode_) {
     esc_applied_ = {};
     const std::array<int, kMaxEscs> out = escs_.output(now_ns);
@@ -187,33 +239,42 @@ void PlantNode::step(double dt_s, PlantRecord& rec) noexcept {
   ++counters_.steps;
 }
 
-void PlantNode::housekeeping(std::int64_t now_ns, TxBatch& tx) noexcept {
+void PlantNode::housekeeping(std::int64_t esc_clock_ns, std::int64_t node_clock_ns,
+                             TxBatch& tx) noexcept {
   if (!housekeeping_started_) {
     housekeeping_started_ = true;
-    start_ns_ = now_ns;
-    next_status_ns_ = now_ns;
-    next_node_status_ns_ = now_ns;
+    start_ns_ = node_clock_ns;
+    next_node_status_ns_ = node_clock_ns;
   }
-  if (esc_mode_ && now_ns >= next_status_ns_) {
-    send_esc_status(next_status_esc_, tx);
-    next_status_esc_ = (next_status_esc_ + 1) % config_.esc.count;
-    next_status_ns_ = now_ns + status_period_ns_ / static_cast<std::int64_t>(config_.esc.count);
+  if (esc_mode_ && !external_escs_) {
+    const auto count = static_cast<std::int64_t>(config_.esc.count);
+    const std::int64_t spacing_ns = status_period_ns_ / count;  // the ESCs staggered
+    if (!esc_schedule_started_) {
+      esc_schedule_started_ = true;
+      next_status_ns_ = esc_clock_ns;
+    }
+    if (next_status_ns_ < esc_clock_ns - status_period_ns_) next_status_ns_ = esc_clock_ns;
+    for (std::int64_t n = 0; n < count && esc_clock_ns >= next_status_ns_; ++n) {
+      send_esc_status(next_status_esc_, tx);
+      next_status_esc_ = (next_status_esc_ + 1) % config_.esc.count;
+      next_status_ns_ += spacing_ns;
+    }
   }
-  if (now_ns >= next_node_status_ns_) {
+  if (node_clock_ns >= next_node_status_ns_) {
     dc::NodeStatus n;
-    n.uptime_sec = static_cast<std::uint32_t>((now_ns - start_ns_) / kNsPerS);
+    n.uptime_sec = static_cast<std::uint32_t>((node_clock_ns - start_ns_) / kNsPerS);
     n.health = dc::NodeStatus::kHealthOk;
     n.mode = dc::NodeStatus::kModeOperational;
     dronecan_.append(n, bench::kNodeStatusPriority, tx);
     ++counters_.node_status_sent;
-    if (esc_mode_) {
+    if (esc_mode_ && !external_escs_) {
       for (std::size_t i = 0; i < config_.esc.count; ++i) {
         dronecan_.append_from(n, bench::kNodeStatusPriority,
                               static_cast<std::uint8_t>(config_.esc_node_id_base + i), tx);
         ++counters_.node_status_sent;
       }
     }
-    next_node_status_ns_ = now_ns + node_status_period_ns_;
+    next_node_status_ns_ = node_clock_ns + node_status_period_ns_;
   }
 }
 

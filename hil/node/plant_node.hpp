@@ -8,8 +8,17 @@
 //                     `torque_command_timeout_ns`, applies zero torque.
 //   esc actuation:    RawCommand and ArmingStatus through the EscBank (ignored until
 //                     ArmingStatus 255, zero after `esc.command_timeout_ns` without a command).
+//   external ESCs:    (plant.actuation.escs = external) no ESC is emulated: no esc.Status and no
+//                     NodeStatus for ESC nodes, RawCommand is not applied; each motor's speed is
+//                     the rpm the real ESC of that esc_index reports in esc.Status, held until
+//                     its next report. Reports are counted per ESC (late: more than
+//                     `esc_status_late_ns` after the previous one; stale steps: steps whose held
+//                     speed was older than that) and esc_silence() names an ESC silent for longer
+//                     than `esc_silence_timeout_ns` (the loop ends the run on it).
 // Times given to on_frame / step are the plant's clock (plant time in ns), so that a lockstep
-// run is deterministic; the housekeeping takes whatever clock the caller runs it on.
+// run is deterministic; the housekeeping takes whatever clocks the caller runs it on (lockstep:
+// esc.Status on plant time, at its rate of plant time; NodeStatus on the wall clock, the bus's
+// 1 Hz liveness signal).
 //
 // IMU samples: plant::Plant::poll_imu() at the current plant time; the sample index is the
 // sample instant, round(t * imu_rate) (so a realtime overrun shows as a gap in the counter, as
@@ -24,7 +33,9 @@
 // noexcept, allocation free and RT-safe.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <optional>
 
 #include "control/attitude_controller.hpp"
 #include "control/reference_generator.hpp"
@@ -50,6 +61,9 @@ struct PlantNodeConfig {
   double esc_status_rate_hz = 50.0;                      // per ESC, [1, 1000]
   double node_status_rate_hz = 1.0;                      // per node, [1, 1000]
   double battery_voltage_V = 4.0;                        // reported in esc.Status
+  // External ESCs only (plant.actuation.escs = external), in plant time:
+  std::int64_t esc_status_late_ns = 100'000'000;      // a report gap beyond this is late, [1 ms, 10 s]
+  std::int64_t esc_silence_timeout_ns = 500'000'000;  // silence that fails the run, [1 ms, 60 s]
 
   void validate() const;  // throws std::invalid_argument
 };
@@ -75,6 +89,28 @@ struct PlantNodeCounters {
   std::uint64_t torque_timeouts = 0;  // torque command stream stopped
   std::uint64_t esc_status_sent = 0;
   std::uint64_t node_status_sent = 0;
+  std::uint64_t esc_status_received = 0;  // external ESCs: every esc.Status heard
+  std::uint64_t esc_status_ignored = 0;   // external ESCs: its esc_index beyond the ESC count
+};
+
+// What the plant heard from one external ESC (its esc_index), in plant time.
+struct ExternalEscState {
+  std::uint64_t statuses = 0;     // esc.Status received
+  std::uint64_t late = 0;         // received more than esc_status_late_ns after the previous one
+  std::uint64_t stale_steps = 0;  // steps whose held speed was older than esc_status_late_ns
+  std::int64_t last_ns = -1;      // plant time of the last one; -1: none yet
+  std::int64_t max_gap_ns = 0;    // longest time between two reports (the first: since t = 0)
+  std::int32_t last_rpm = 0;
+  std::uint8_t node_id = 0;       // the source of the last report
+};
+
+// An external ESC silent for too long (PlantNode::esc_silence()).
+struct EscSilence {
+  std::size_t esc_index = 0;
+  std::int64_t silent_ns = 0;  // since its last report, or since t = 0 if it never reported
+  std::int64_t at_ns = 0;      // the plant time it was found
+  bool never_reported = false;
+  std::uint8_t last_node_id = 0;
 };
 
 class PlantNode {
@@ -94,8 +130,24 @@ class PlantNode {
   // state (rec.tick_ns etc. are the caller's), then integrates dt_s. RT-safe.
   void step(double dt_s, PlantRecord& rec) noexcept;
 
-  // esc.Status and NodeStatus due at now_ns (the caller's clock). RT-safe.
-  void housekeeping(std::int64_t now_ns, TxBatch& tx) noexcept;
+  // esc.Status due at esc_clock_ns and NodeStatus due at node_clock_ns (the caller's clocks).
+  // esc.Status keeps its rate on average whatever the step: up to one report per ESC per call,
+  // and a schedule more than one period behind (an overrun) starts again instead of catching
+  // up. RT-safe.
+  void housekeeping(std::int64_t esc_clock_ns, std::int64_t node_clock_ns, TxBatch& tx) noexcept;
+  // Both on one clock. RT-safe.
+  void housekeeping(std::int64_t now_ns, TxBatch& tx) noexcept { housekeeping(now_ns, now_ns, tx); }
+  // The esc.Status schedule starts again at the next housekeeping call, on whatever clock that
+  // call gives (the lockstep loop: the wall clock while it waits, then plant time). RT-safe.
+  void restart_esc_status_schedule() noexcept { esc_schedule_started_ = false; }
+
+  // External ESCs: the first ESC silent for longer than esc_silence_timeout_ns at the current
+  // plant time; nullopt when all report (or the ESCs are emulated). RT-safe.
+  std::optional<EscSilence> esc_silence() const noexcept;
+  bool external_escs() const noexcept { return external_escs_; }
+  const ExternalEscState& external_esc(std::size_t i) const noexcept {
+    return external_[i < kMaxEscs ? i : 0];
+  }
 
   bool controller_seen() const noexcept { return counters_.controller_frames > 0; }
   std::int64_t plant_time_ns() const noexcept;
@@ -110,6 +162,9 @@ class PlantNode {
  private:
   void apply_command(std::int64_t now_ns) noexcept;
   void send_esc_status(std::size_t esc, TxBatch& tx) noexcept;
+  void on_external_status(const can::dronecan::EscStatus& st, std::uint8_t source,
+                          std::int64_t now_ns) noexcept;
+  void count_stale_reports() noexcept;
 
   PlantNodeConfig config_;
   plant::Plant plant_;
@@ -119,6 +174,8 @@ class PlantNode {
   RxDispatcher rx_;
   DronecanSender dronecan_;
   bool esc_mode_;
+  bool external_escs_;  // esc_mode_ with plant.actuation.escs = external
+  std::array<ExternalEscState, kMaxEscs> external_{};
   // Held torque command.
   Vec3d torque_rx_{};
   bool torque_armed_ = false;
@@ -135,6 +192,7 @@ class PlantNode {
   std::int64_t status_period_ns_;
   std::int64_t node_status_period_ns_;
   bool housekeeping_started_ = false;
+  bool esc_schedule_started_ = false;
   std::int64_t start_ns_ = 0;
   std::int64_t next_status_ns_ = 0;
   std::size_t next_status_esc_ = 0;

@@ -78,7 +78,9 @@ void report_failure(std::FILE* err, const char* who, int code, const std::string
 int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
   sim::ScenarioConfig scenario;
   try {
-    scenario = sim::load_scenario(c.scenario, scenario_overrides(c.overrides, c.actuation));
+    scenario =
+        sim::load_scenario(c.scenario, scenario_overrides(c.overrides, c.actuation, c.escs));
+    check_escs_mode(scenario, c.mode, "hil-run");
     make_log_dir(c.out_dir);
     std::ofstream(c.out_dir + "/scenario.yaml", std::ios::trunc) << scenario.effective_yaml;
   } catch (const std::exception& e) {
@@ -90,12 +92,14 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
                                                          : 60.0 + scenario.duration_s;
   rt::StopSignals signals;  // the children get a clean mask (ChildProcess)
   const std::vector<std::string> args = common_args(c);
+  std::vector<std::string> plant_args = c.plant_args;  // --escs is the plant's alone
+  if (c.escs) plant_args.insert(plant_args.begin(), {"--escs", escs_name(*c.escs)});
   const std::string plant_log = c.out_dir + "/plant.log";
   const std::string controller_log = c.out_dir + "/controller.log";
   std::optional<ChildProcess> plant;
   std::optional<ChildProcess> controller;
   try {
-    plant.emplace(concat({c.plant_exe}, args, c.plant_args), plant_log);
+    plant.emplace(concat({c.plant_exe}, args, plant_args), plant_log);
     controller.emplace(concat({c.controller_exe}, args, c.controller_args), controller_log);
   } catch (const std::exception& e) {
     std::fprintf(err, "hil-run: error: %s\n", e.what());
@@ -103,9 +107,11 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
   }
   if (!c.quiet) {
     std::fprintf(out,
-                 "hil-run: %s (%s) on %s, %s, %s actuation%s: plant pid %d, controller pid %d\n",
+                 "hil-run: %s (%s) on %s, %s, %s actuation%s%s: plant pid %d, controller pid %d\n",
                  scenario.name.c_str(), c.scenario.c_str(), c.iface.c_str(), to_string(c.mode),
                  scenario.controller.actuation == control::ActuationKind::esc ? "esc" : "torque",
+                 scenario.plant.actuation.escs == plant::EscSource::external ? " (external ESCs)"
+                                                                             : "",
                  c.fd ? ", CAN FD" : "", plant->pid(), controller->pid());
     std::fflush(out);
   }

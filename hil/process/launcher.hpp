@@ -20,6 +20,7 @@
 
 #include "control/attitude_controller.hpp"
 #include "hil/node/run_mode.hpp"
+#include "plant/plant_config.hpp"
 
 namespace adrc::hil {
 
@@ -30,6 +31,7 @@ struct LaunchConfig {
   RunMode mode = RunMode::realtime;
   std::string out_dir;
   std::optional<control::ActuationKind> actuation;  // nullopt: the scenario's
+  std::optional<plant::EscSource> escs;             // --escs, for hil-plant; nullopt: the scenario's
   bool fd = false;
   std::string plant_exe;
   std::string controller_exe;

@@ -24,6 +24,16 @@ CLI::Option* add_actuation_option(CLI::App& app, std::optional<control::Actuatio
           {"esc", control::ActuationKind::esc}, {"torque", control::ActuationKind::torque}}));
 }
 
+CLI::Option* add_escs_option(CLI::App& app, std::optional<plant::EscSource>& escs) {
+  return app
+      .add_option("--escs", escs,
+                  "esc actuation: the plant emulates its ESCs (emulated), or takes the motor "
+                  "speeds from real ESCs' esc.Status on the bus (external; realtime only); "
+                  "overrides the scenario's actuation.escs")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, plant::EscSource>{
+          {"emulated", plant::EscSource::emulated}, {"external", plant::EscSource::external}}));
+}
+
 void add_process_options(CLI::App& app, ProcessOptions& o, const ProgramTraits& t) {
   o.node_id = t.default_node_id;
   app.add_option("SCENARIO", o.scenario, "scenario file (YAML), e.g. scenarios/paper.yaml")
@@ -50,14 +60,16 @@ void add_process_options(CLI::App& app, ProcessOptions& o, const ProgramTraits& 
 }
 
 std::vector<std::string> scenario_overrides(const std::vector<std::string>& overrides,
-                                            std::optional<control::ActuationKind> actuation) {
+                                            std::optional<control::ActuationKind> actuation,
+                                            std::optional<plant::EscSource> escs) {
   std::vector<std::string> all = overrides;
   if (actuation) all.push_back(std::string("actuation.mode=") + actuation_name(*actuation));
+  if (escs) all.push_back(std::string("actuation.escs=") + escs_name(*escs));
   return all;
 }
 
-sim::ScenarioConfig load_scenario(const ProcessOptions& o) {
-  return sim::load_scenario(o.scenario, scenario_overrides(o.overrides, o.actuation));
+sim::ScenarioConfig load_scenario(const ProcessOptions& o, std::optional<plant::EscSource> escs) {
+  return sim::load_scenario(o.scenario, scenario_overrides(o.overrides, o.actuation, escs));
 }
 
 int program_main(CLI::App& app, int argc, char** argv, const char* name,

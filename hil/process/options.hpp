@@ -25,6 +25,7 @@ enum class ExitStatus : int {
   usage = 2,         // bad options or scenario: nothing was started
   run_failed = 3,    // the run itself failed (hil-plant: no controller, a sample left unanswered)
   preflight_failed = 4,  // hil-controller: an ESC of --require-escs did not report; not started
+  esc_lost = 5,          // hil-plant with external ESCs: one stopped reporting esc.Status
   interrupted = 130  // hil-run: stopped by SIGINT / SIGTERM before the end
 };
 
@@ -63,13 +64,18 @@ CLI::Option* add_actuation_option(CLI::App& app, std::optional<control::Actuatio
 // Adds the shared options to `app`, writing into `o` (o.node_id gets the default). Not RT-safe.
 void add_process_options(CLI::App& app, ProcessOptions& o, const ProgramTraits& traits);
 
+// --escs emulated|external (hil-plant, hil-run): overrides the scenario's actuation.escs.
+CLI::Option* add_escs_option(CLI::App& app, std::optional<plant::EscSource>& escs);
+
 // The scenario's overrides as both programs and the launcher apply them: the --set list, then
-// --actuation as "actuation.mode=...".
+// --actuation as "actuation.mode=...", then --escs as "actuation.escs=...".
 std::vector<std::string> scenario_overrides(const std::vector<std::string>& overrides,
-                                            std::optional<control::ActuationKind> actuation);
+                                            std::optional<control::ActuationKind> actuation,
+                                            std::optional<plant::EscSource> escs = std::nullopt);
 
 // Loads the scenario with those overrides; throws sim::ScenarioError.
-sim::ScenarioConfig load_scenario(const ProcessOptions& o);
+sim::ScenarioConfig load_scenario(const ProcessOptions& o,
+                                  std::optional<plant::EscSource> escs = std::nullopt);
 
 // A HIL program's main, after its options were added to `app`: parses (CLI11's own errors exit
 // 2, --help 0), then `check()` (a std::exception there is a usage error: exit 2, nothing was

@@ -58,6 +58,21 @@ ExitStatus plant_exit_status(const PlantProgramOptions& o, const PlantNodeConfig
                    static_cast<unsigned long long>(r.failed_step), o.lockstep_timeout_s,
                    o.lockstep_retries + 1);
       return ExitStatus::run_failed;
+    case PlantLoopStatus::esc_silent: {
+      const EscSilence& e = r.esc_silence;
+      char node[32] = "";
+      if (!e.never_reported) std::snprintf(node, sizeof node, " (node %d)", e.last_node_id);
+      std::fprintf(stderr,
+                   "hil-plant: error: external ESC %zu%s %s for %.3f s at plant time %.3f s "
+                   "(--esc-silence-timeout %.3f s); the run is stopped. Is the ESC powered, "
+                   "allocated (hil-can nodes) and its ESC_INDEX set (hil-can param)?\n",
+                   e.esc_index, node,
+                   e.never_reported ? "sent no uavcan.equipment.esc.Status at all"
+                                    : "sent no uavcan.equipment.esc.Status",
+                   static_cast<double>(e.silent_ns) * 1e-9,
+                   static_cast<double>(e.at_ns) * 1e-9, o.node.esc_silence_timeout_s);
+      return ExitStatus::esc_lost;
+    }
     case PlantLoopStatus::finished:
     case PlantLoopStatus::stopped:
       return ExitStatus::ok;
@@ -140,6 +155,14 @@ void add_plant_options(CLI::App& app, PlantProgramOptions& o) {
                  "realtime: plant step rate [Hz], at least the IMU rate (default: the IMU rate)");
   app.add_option("--command-timeout", n.command_timeout_s,
                  "ESC / torque command timeout [s] (AM32: 0.25)")
+      ->capture_default_str();
+  add_escs_option(app, o.escs);
+  app.add_option("--esc-status-late", n.esc_status_late_s,
+                 "external ESCs: an esc.Status coming more than this after the previous one of "
+                 "its ESC is counted late [s]")
+      ->capture_default_str();
+  app.add_option("--esc-silence-timeout", n.esc_silence_timeout_s,
+                 "external ESCs: an ESC silent for longer than this stops the run (exit 5) [s]")
       ->capture_default_str();
   app.add_flag("--no-wait", o.no_wait, "start at once, without waiting for the controller");
   app.add_option("--start-timeout", o.start_timeout_s, "how long to wait for the controller [s]")
@@ -233,7 +256,10 @@ ExitStatus run_plant(const PlantProgramOptions& o, const sim::ScenarioConfig& sc
   // DDS first: a DDS failure is reported as such, whatever the bus.
   const std::unique_ptr<DdsNode<PlantRecord>> dds = start_dds_node<PlantRecord>(
       p.dds, loop_cfg.period_ns, p.mode, nullptr, ReferenceCommand{}, hooks.dds_writer);
-  CanBus bus = CanBus::open(p.iface, BusRole::plant, p.fd);
+  const bool external_escs = cfg.plant.actuation.mode == plant::ActuationMode::esc &&
+                             cfg.plant.actuation.escs == plant::EscSource::external;
+  CanBus bus = CanBus::open(
+      p.iface, external_escs ? BusRole::plant_external_escs : BusRole::plant, p.fd);
   CsvSink<PlantRecord> csv(p.log_dir + "/plant.csv");
   rt::SpscQueue<PlantRecord> queue(kCsvQueueRecords);
   RecordDrain<PlantRecord> drain(queue, {&csv});
@@ -293,12 +319,15 @@ int plant_main(int argc, char** argv, const ProgramHooks& hooks) {
       "The plant emulator of the bench on a CAN bus: the simulated multirotor (eq 4), its IMU "
       "(bench IMU frames at the IMU rate) and its actuators: four DroneCAN ESCs that ignore "
       "RawCommand until ArmingStatus 255 and stop 250 ms after the last command (esc), or the "
-      "bench's torque command (torque). realtime: steps on the wall clock, commands zero-order "
-      "held. lockstep: sends sample k, waits for the command answering it, steps; deterministic. "
-      "It waits for the controller before t = 0. Writes DIR/plant.csv (the truth) and "
-      "DIR/plant-summary.json (docs/hil.md). Exit status: 0 finished or stopped by a signal, 1 a "
-      "run-time failure (bus, files, DDS), 2 bad options or scenario, 3 the run failed (no "
-      "controller, a lockstep sample left unanswered).",
+      "bench's torque command (torque). With --escs external it emulates no ESC: real ESCs on "
+      "the bus take the controller's RawCommand and each motor turns at the rpm its ESC reports "
+      "in esc.Status (realtime only; docs/real-escs.md). realtime: steps on the wall clock, "
+      "commands zero-order held. lockstep: sends sample k, waits for the command answering it, "
+      "steps; deterministic. It waits for the controller before t = 0. Writes DIR/plant.csv (the "
+      "truth) and DIR/plant-summary.json (docs/hil.md). Exit status: 0 finished or stopped by a "
+      "signal, 1 a run-time failure (bus, files, DDS), 2 bad options or scenario, 3 the run "
+      "failed (no controller, a lockstep sample left unanswered), 5 an external ESC stopped "
+      "reporting for longer than --esc-silence-timeout.",
       "hil-plant"};
   PlantProgramOptions o;
   add_plant_options(app, o);
@@ -306,7 +335,7 @@ int plant_main(int argc, char** argv, const ProgramHooks& hooks) {
   return program_main(
       app, argc, argv, "hil-plant",
       [&] {
-        scenario = load_scenario(o.process);
+        scenario = load_scenario(o.process, o.escs);
         plant_node_config(scenario, with_process(o.node, o.process));  // validates options
         if (o.process.dds.enabled) o.process.dds.validate();
       },

@@ -36,6 +36,7 @@ struct PlantProgramOptions {
   double start_timeout_s = 30.0;     // --start-timeout
   double lockstep_timeout_s = 0.5;   // --lockstep-timeout
   std::uint32_t lockstep_retries = 5;
+  std::optional<plant::EscSource> escs;  // --escs: overrides the scenario's actuation.escs
   PlantOptions node;  // node_id, fd and mode are taken from `process`
 };
 

@@ -29,6 +29,20 @@ const char* actuation_name(control::ActuationKind kind) noexcept {
   return kind == control::ActuationKind::esc ? "esc" : "torque";
 }
 
+void check_escs_mode(const sim::ScenarioConfig& s, RunMode mode, const char* program) {
+  if (s.plant.actuation.escs == plant::EscSource::external && mode == RunMode::lockstep) {
+    // Real ESCs answer on their own clock: nothing could hold them to the plant's steps.
+    throw ConfigError({program, "--mode", -1, "lockstep",
+                       "realtime with external ESCs (actuation.escs = external, --escs "
+                       "external): real ESCs run on the wall clock",
+                       ""});
+  }
+}
+
+const char* escs_name(plant::EscSource escs) noexcept {
+  return escs == plant::EscSource::external ? "external" : "emulated";
+}
+
 ControllerNodeConfig controller_node_config(const sim::ScenarioConfig& s,
                                             const ControllerOptions& o) {
   check_bench_rates(s);
@@ -71,6 +85,15 @@ PlantNodeConfig plant_node_config(const sim::ScenarioConfig& s, const PlantOptio
   require_range("hil-plant", "--command-timeout", o.command_timeout_s, 0.001, 10.0, "s");
   c.esc.command_timeout_ns = static_cast<std::int64_t>(std::llround(o.command_timeout_s * 1e9));
   c.torque_command_timeout_ns = c.esc.command_timeout_ns;
+  check_escs_mode(s, o.mode, "hil-plant");
+  if (s.plant.actuation.escs == plant::EscSource::external) {
+    require_range("hil-plant", "--esc-status-late", o.esc_status_late_s, 0.001, 10.0, "s");
+    require_range("hil-plant", "--esc-silence-timeout", o.esc_silence_timeout_s, 0.001, 60.0,
+                  "s");
+    c.esc_status_late_ns = static_cast<std::int64_t>(std::llround(o.esc_status_late_s * 1e9));
+    c.esc_silence_timeout_ns =
+        static_cast<std::int64_t>(std::llround(o.esc_silence_timeout_s * 1e9));
+  }
   c.validate();
   return c;
 }

@@ -1,6 +1,7 @@
 // From a scenario (sim::ScenarioConfig, loaded by sim::load_scenario with the programs' --set
 // overrides) and the programs' own options to the node configurations. The controller runs once
-// per IMU sample, so the bench needs rates.imu_rate_hz == rates.control_rate_hz. Throws
+// per IMU sample, so the bench needs rates.imu_rate_hz == rates.control_rate_hz; external ESCs
+// (actuation.escs) need the plant in realtime. Throws
 // std::invalid_argument naming the bad value. Not RT-safe.
 #pragma once
 
@@ -32,15 +33,23 @@ struct PlantOptions {
   RunMode mode = RunMode::realtime;
   double plant_rate_hz = 0.0;       // realtime step rate; 0 = the IMU rate
   double command_timeout_s = 0.25;  // ESC and torque command timeout
+  // External ESCs (actuation.escs = external): a report gap counted as late, and the silence
+  // that fails the run [s].
+  double esc_status_late_s = 0.1;
+  double esc_silence_timeout_s = 0.5;
 };
 
 // rates.imu_rate_hz must equal rates.control_rate_hz. Throws std::invalid_argument.
 void check_bench_rates(const sim::ScenarioConfig& scenario);
+
+// External ESCs (actuation.escs = external) only in realtime; throws ConfigError for lockstep.
+void check_escs_mode(const sim::ScenarioConfig& scenario, RunMode mode, const char* program);
 
 ControllerNodeConfig controller_node_config(const sim::ScenarioConfig& scenario,
                                             const ControllerOptions& options);
 PlantNodeConfig plant_node_config(const sim::ScenarioConfig& scenario, const PlantOptions& options);
 
 const char* actuation_name(control::ActuationKind kind) noexcept;
+const char* escs_name(plant::EscSource escs) noexcept;  // "emulated", "external"
 
 }  // namespace adrc::hil

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "common/config_error.hpp"
 #include "control/mixer.hpp"
 #include "plant_test_util.hpp"
 
@@ -195,6 +196,55 @@ TEST(Esc, StatusReportsTheMotorSpeedsInWholeRpmAtTheirRate) {
   Plant silent(esc_config());
   silent.step(0.1);
   EXPECT_FALSE(silent.poll_esc_status().has_value());
+}
+
+TEST(ExternalEscs, MeasuredSpeedsAreHeldAndTheirChangeReactsForOneReportInterval) {
+  // Given a plant whose motor speeds come from real ESCs' reports
+  PlantConfig cfg = esc_config();
+  cfg.actuation.escs = EscSource::external;
+  Plant p(cfg);
+  const VehicleConfig& v = p.config().vehicle;
+  const double w0 = p.state().motor_speed_rad_s[0];  // hover until the first report
+  for (std::size_t i = 0; i < 4; ++i) p.set_measured_motor_speed(i, w0);
+  p.step(0.02);
+  // When motor 0 reports 100 rad/s more 20 ms later
+  p.set_measured_motor_speed(0, w0 + 100.0);
+  // Then its speed jumps and is held (no motor model), and for the next 20 ms the body feels
+  // the rotor's reaction -spin J_r dW/dt with dW/dt = 100 / 0.02
+  EXPECT_EQ(p.state().motor_speed_rad_s[0], w0 + 100.0);
+  const double drag_z = [&] {
+    double z = 0.0;
+    for (std::size_t i = 0; i < 4; ++i) {
+      const double w = i == 0 ? w0 + 100.0 : w0;
+      z += -v.geometry.spin[i] * v.motor.k_m_Nm_per_rad2s2 * w * w;
+    }
+    return z;
+  }();
+  const double reaction_z = -v.geometry.spin[0] * v.rotor_inertia_kgm2 * 100.0 / 0.02;
+  EXPECT_NEAR(p.torques().actuator_B_Nm.z(), drag_z + reaction_z, 1e-12);
+  p.step(0.019);
+  EXPECT_EQ(p.state().motor_speed_rad_s[0], w0 + 100.0);
+  EXPECT_NEAR(p.torques().actuator_B_Nm.z(), drag_z + reaction_z, 1e-12);
+  p.step(0.002);
+  EXPECT_NEAR(p.torques().actuator_B_Nm.z(), drag_z, 1e-12);
+  // RawCommand does not move these motors (counted), bad speeds are clamped or ignored
+  p.set_esc_command({8191, 8191, 8191, 8191});
+  EXPECT_EQ(p.state().motor_speed_rad_s[0], w0 + 100.0);
+  EXPECT_EQ(p.counters().wrong_mode_commands, 1u);
+  p.set_measured_motor_speed(1, std::nan(""));
+  p.set_measured_motor_speed(2, 10 * v.motor.w_max_rad_s);
+  EXPECT_EQ(p.counters().rejected_motor_speeds, 1u);
+  EXPECT_EQ(p.counters().clamped_motor_speeds, 1u);
+  EXPECT_EQ(p.state().motor_speed_rad_s[2], v.motor.w_max_rad_s);
+}
+
+TEST(ExternalEscs, AreRefusedInTorqueModeAndWithoutThemMeasuredSpeedsAreWrongMode) {
+  PlantConfig cfg;
+  cfg.actuation.escs = EscSource::external;
+  EXPECT_THROW(Plant{cfg}, ConfigError);
+  Plant emulated(esc_config());
+  emulated.set_measured_motor_speed(0, 100.0);
+  EXPECT_EQ(emulated.counters().wrong_mode_commands, 1u);
 }
 
 TEST(Esc, RawCommandsAreClampedToWhatForwardOnlyEscsAccept) {

@@ -5,8 +5,11 @@
 
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "alloc_counter.hpp"
+#include "common/config_error.hpp"
+#include "control/mixer.hpp"
 #include "hil/node/lockstep.hpp"
 #include "hil/node/lumped.hpp"
 #include "hil/node/plant_node.hpp"
@@ -155,6 +158,33 @@ TEST(PlantNode, HousekeepingSendsEscStatusPerEscAndNodeStatusPerNode) {
   EXPECT_EQ(rx.counters().rejected, 0u);
 }
 
+TEST(PlantNode, EscStatusKeepsItsRateOnItsOwnClockWhateverTheStepAndNodeStatusTheOther) {
+  // Steps of 1, 4 (250 Hz) and 10 ms (100 Hz) of the esc.Status clock (plant time in lockstep)
+  // over 1 s, while the NodeStatus clock (the wall clock) runs at a third of the speed.
+  for (std::int64_t step_ms : {1, 4, 10}) {
+    PlantNode p(test::plant_config(true));
+    RxDispatcher rx;
+    // Waiting on the wall clock first, far from plant time 0: then the schedule restarts.
+    TxBatch before;
+    p.housekeeping(5'000 * kMs, before);
+    p.restart_esc_status_schedule();
+    std::array<int, 4> status{};
+    int node_status = 0;
+    for (std::int64_t t = 0; t < 1000 * kMs; t += step_ms * kMs) {
+      TxBatch tx;
+      p.housekeeping(t, 5'000 * kMs + t / 3, tx);
+      for (const can::Frame& f : tx.view()) {
+        const RxEvent e = rx.dispatch(f, static_cast<std::uint64_t>(t / 1000));
+        if (e.kind != RxEvent::Kind::dronecan) continue;
+        if (const auto* s = std::get_if<dc::EscStatus>(&e.dronecan)) ++status.at(s->esc_index);
+        if (std::holds_alternative<dc::NodeStatus>(e.dronecan)) ++node_status;
+      }
+    }
+    for (int n : status) EXPECT_NEAR(n, 50, 1) << step_ms;  // 50 Hz of its own clock
+    EXPECT_EQ(node_status, 0) << step_ms;  // 333 ms of the wall clock: not due yet after 5 s
+  }
+}
+
 TEST(PlantNode, OnlyTheControllersFramesCountAsItsPresence) {
   PlantNode p(test::plant_config(true));
   DronecanSender other(42);
@@ -195,13 +225,23 @@ TEST(PlantNode, TruthRecordIsTheStateAndEq7WithThePlantsReference) {
 
 TEST(PlantNode, NoAllocationPerStepFrameOrHousekeeping) {
   ADRC_SKIP_WITHOUT_ALLOC_COUNTING();
-  for (bool esc : {false, true}) {
-    PlantNode p(test::plant_config(esc));
+  for (int mode = 0; mode < 3; ++mode) {
+    PlantNodeConfig cfg = test::plant_config(mode > 0);
+    if (mode == 2) cfg.plant.actuation.escs = plant::EscSource::external;
+    PlantNode p(cfg);
     DronecanSender controller(bench::kControllerNodeId);
     dc::RawCommand cmd;
     cmd.count = 4;
     cmd.cmd = {3000, 3000, 3000, 3000};
     std::vector<can::Frame> frames = dronecan_frames(cmd, 10, controller);
+    for (std::uint8_t i = 0; i < 4; ++i) {
+      dc::EscStatus st;
+      st.rpm = 9000;
+      st.esc_index = i;
+      const std::vector<can::Frame> s = dronecan_frames(st, static_cast<std::uint8_t>(30 + i),
+                                                        controller);
+      frames.insert(frames.end(), s.begin(), s.end());
+    }
     frames.push_back(torque_frame({1e-4, 0, 0}, 0, true));
     TxBatch tx;
     PlantRecord rec;
@@ -216,6 +256,175 @@ TEST(PlantNode, NoAllocationPerStepFrameOrHousekeeping) {
     }
     EXPECT_EQ(counter.count(), 0u);
   }
+}
+
+// External ESCs (plant.actuation.escs = external): the ESCs are real nodes on the bus.
+PlantNodeConfig external_config() {
+  PlantNodeConfig c = test::plant_config(true);
+  c.plant.actuation.escs = plant::EscSource::external;
+  c.esc_status_late_ns = 100 * kMs;
+  c.esc_silence_timeout_ns = 500 * kMs;
+  return c;
+}
+
+// esc.Status of ESC `index` with `rpm`, from node 30 + index.
+std::vector<can::Frame> status_frames(std::uint8_t index, std::int32_t rpm, DronecanSender& s) {
+  dc::EscStatus st;
+  st.rpm = rpm;
+  st.esc_index = index;
+  st.voltage = 16.0f;
+  return dronecan_frames(st, static_cast<std::uint8_t>(30 + index), s);
+}
+
+constexpr double kRadPerSPerRpm = 2.0 * 3.14159265358979323846 / 60.0;
+
+TEST(PlantNode, ExternalEscsTurnTheMotorsAtTheReportedRpmAndEmulateNothing) {
+  PlantNode p(external_config());
+  DronecanSender escs(30);
+  DronecanSender controller(bench::kControllerNodeId);
+  PlantRecord rec;
+  const std::array<std::int32_t, 4> rpm = {9000, 9100, 9200, 9300};
+  for (std::uint8_t i = 0; i < 4; ++i) {
+    for (const auto& f : status_frames(i, rpm[i], escs)) p.on_frame(f, p.plant_time_ns());
+  }
+  // RawCommand and ArmingStatus reach real ESCs, not these motors.
+  dc::ArmingStatus arm;
+  arm.status = 255;
+  dc::RawCommand cmd;
+  cmd.count = 4;
+  cmd.cmd = {8191, 0, 8191, 0};
+  for (const auto& f : dronecan_frames(arm, bench::kControllerNodeId, controller))
+    p.on_frame(f, p.plant_time_ns());
+  for (const auto& f : dronecan_frames(cmd, bench::kControllerNodeId, controller))
+    p.on_frame(f, p.plant_time_ns());
+  const control::MotorParams& m = p.config().plant.vehicle.motor;
+  const Eigen::Matrix4d A = control::allocation_matrix(p.config().plant.vehicle.geometry, m);
+  for (int k = 0; k < 50; ++k) {
+    p.step(1e-3, rec);
+    Eigen::Vector4d f;
+    for (int i = 0; i < 4; ++i) {
+      const double w = rpm[static_cast<std::size_t>(i)] * kRadPerSPerRpm;
+      ASSERT_DOUBLE_EQ(rec.motor_speed_rad_s[static_cast<std::size_t>(i)], w) << k;  // held
+      f(i) = control::motor_thrust_from_speed(w, m);
+    }
+    const Eigen::Vector3d torque = A.topRows<3>() * f;
+    for (int a = 0; a < 3; ++a) {
+      ASSERT_NEAR(rec.torque_commanded_B[static_cast<std::size_t>(a)], torque(a), 1e-15);
+      // No speed change after the first report: no rotor reaction.
+      ASSERT_NEAR(rec.torque_actuator_B[static_cast<std::size_t>(a)], torque(a), 1e-15) << k;
+    }
+  }
+  EXPECT_EQ(rec.esc_applied, (Motor4i{0, 0, 0, 0}));
+  EXPECT_EQ(p.counters().esc_status_received, 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(p.external_esc(i).statuses, 1u);
+    EXPECT_EQ(p.external_esc(i).node_id, 30 + i);
+    EXPECT_EQ(p.external_esc(i).last_rpm, rpm[i]);
+  }
+  // A new report moves the speed at once.
+  for (const auto& f : status_frames(1, 12000, escs)) p.on_frame(f, p.plant_time_ns());
+  p.step(1e-3, rec);
+  EXPECT_DOUBLE_EQ(rec.motor_speed_rad_s[1], 12000 * kRadPerSPerRpm);
+  // Housekeeping: only the plant's own NodeStatus, no esc.Status, no ESC NodeStatus.
+  RxDispatcher rx;
+  int frames = 0;
+  for (std::int64_t t = 0; t < 1000 * kMs; t += kMs) {
+    TxBatch tx;
+    p.housekeeping(t, tx);
+    for (const can::Frame& f : tx.view()) {
+      const RxEvent e = rx.dispatch(f, static_cast<std::uint64_t>(t / 1000));
+      ASSERT_EQ(e.kind, RxEvent::Kind::dronecan);
+      EXPECT_TRUE(std::holds_alternative<dc::NodeStatus>(e.dronecan));
+      EXPECT_EQ(e.source_node, bench::kPlantNodeId);
+      ++frames;
+    }
+  }
+  EXPECT_EQ(frames, 1);
+  EXPECT_EQ(p.counters().esc_status_sent, 0u);
+}
+
+TEST(PlantNode, ExternalEscReportsOutOfRangeAreClampedOrIgnoredAndCounted) {
+  PlantNode p(external_config());
+  DronecanSender escs(30);
+  PlantRecord rec;
+  const double w_max = p.config().plant.vehicle.motor.w_max_rad_s;
+  for (const auto& f : status_frames(0, -500, escs)) p.on_frame(f, 0);  // reverse: forward only
+  for (const auto& f : status_frames(1, 131071, escs)) p.on_frame(f, 0);  // beyond w_max
+  for (const auto& f : status_frames(7, 9000, escs)) p.on_frame(f, 0);    // no such ESC
+  p.step(1e-3, rec);
+  EXPECT_EQ(rec.motor_speed_rad_s[0], 0.0);
+  EXPECT_EQ(rec.motor_speed_rad_s[1], w_max);
+  EXPECT_EQ(p.plant().counters().clamped_motor_speeds, 2u);
+  EXPECT_EQ(p.counters().esc_status_ignored, 1u);
+  EXPECT_EQ(p.counters().esc_status_received, 3u);
+}
+
+TEST(PlantNode, ExternalEscLateReportsAreCountedAndASilentOneIsNamed) {
+  PlantNode p(external_config());
+  DronecanSender escs(30);
+  PlantRecord rec;
+  // ESCs 0, 1, 3 report every 20 ms; ESC 2 every 20 ms, then one 150 ms gap (late), then stops
+  // at t = 400 ms.
+  std::optional<EscSilence> silent;
+  std::int64_t t_gap_end = 0;
+  for (int k = 0; k < 2000 && !silent; ++k) {
+    const std::int64_t t = p.plant_time_ns();
+    if (t % (20 * kMs) == 0) {
+      for (std::uint8_t i = 0; i < 4; ++i) {
+        const bool in_gap = i == 2 && t > 100 * kMs && t < 250 * kMs;
+        if (i == 2 && (in_gap || t > 400 * kMs)) continue;
+        if (i == 2 && t >= 250 * kMs && t_gap_end == 0) t_gap_end = t;
+        for (const auto& f : status_frames(i, 9000, escs)) p.on_frame(f, t);
+      }
+    }
+    p.step(1e-3, rec);
+    silent = p.esc_silence();
+  }
+  ASSERT_TRUE(silent.has_value());
+  EXPECT_EQ(silent->esc_index, 2u);
+  EXPECT_FALSE(silent->never_reported);
+  EXPECT_EQ(silent->last_node_id, 32);
+  EXPECT_EQ(silent->silent_ns, 501 * kMs);  // first step past the 500 ms timeout
+  EXPECT_EQ(silent->at_ns, 400 * kMs + 501 * kMs);
+  EXPECT_EQ(p.external_esc(2).late, 1u);              // the 160 ms gap
+  EXPECT_EQ(p.external_esc(2).max_gap_ns, 160 * kMs);
+  EXPECT_EQ(p.external_esc(0).late, 0u);
+  EXPECT_EQ(p.external_esc(0).max_gap_ns, 20 * kMs);
+  EXPECT_GT(p.external_esc(2).stale_steps, 400u);  // 60 in the gap, 400 after it stopped
+  EXPECT_EQ(p.external_esc(0).stale_steps, 0u);
+}
+
+TEST(PlantNode, AnExternalEscThatNeverReportsIsNamedAfterTheTimeout) {
+  PlantNode p(external_config());
+  DronecanSender escs(30);
+  PlantRecord rec;
+  std::optional<EscSilence> silent;
+  int steps = 0;
+  while (!silent && steps < 2000) {
+    for (std::uint8_t i : {0, 1, 3}) {
+      for (const auto& f : status_frames(i, 9000, escs)) p.on_frame(f, p.plant_time_ns());
+    }
+    p.step(1e-3, rec);
+    ++steps;
+    silent = p.esc_silence();
+  }
+  ASSERT_TRUE(silent.has_value());
+  EXPECT_EQ(silent->esc_index, 2u);
+  EXPECT_TRUE(silent->never_reported);
+  EXPECT_EQ(steps, 501);
+  // Emulated ESCs are never silent.
+  PlantNode emulated(test::plant_config(true));
+  for (int k = 0; k < 1000; ++k) emulated.step(1e-3, rec);
+  EXPECT_FALSE(emulated.esc_silence().has_value());
+}
+
+TEST(PlantNode, ExternalEscsNeedEscActuation) {
+  PlantNodeConfig c = external_config();
+  c.plant.actuation.mode = plant::ActuationMode::torque;
+  EXPECT_THROW(PlantNode{c}, ConfigError);
+  c = external_config();
+  c.esc_silence_timeout_ns = 0;
+  EXPECT_THROW(PlantNode{c}, ConfigError);
 }
 
 PlantRx torque_rx(std::uint32_t counter) {
