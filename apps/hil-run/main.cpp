@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   app.add_option("--out,-o", c.out_dir, "run folder: new or empty (see --force)")
       ->capture_default_str();
   adrc::hil::add_actuation_option(app, c.actuation);
+  adrc::hil::add_escs_option(app, c.escs);
   app.add_flag("--fd", c.fd, "CAN FD bench frames (the interface must be FD capable)");
   app.add_option("--set", c.overrides, "override a scenario value, PATH=VALUE (repeatable)");
   app.add_option("--plant-arg", c.plant_args, "an extra argument for hil-plant (repeatable)")
