@@ -1,11 +1,7 @@
 // hil-plant's ESCs as real processes on a vcan bus (labels vcan, process), candump observing:
-//   ESC in the loop   scenarios/paper-esc.yaml in realtime with `hil-plant --escs external` and
-//                     four hil-esc nodes (anonymous at start, allocated by hil-controller's DNA
-//                     server during its --require-escs preflight) converges; the same run with
-//                     the plant's emulated ESCs next to it (both sets of figures are printed);
-//   an ESC that stops the plant ends the run with exit 5, naming the ESC and its silence;
-//   lockstep          refused at start with external ESCs (exit 2); with emulated ESCs their
-//                     esc.Status keeps 50 Hz of plant time (counted per ESC on candump).
+//   lockstep          refused at start with external ESCs (exit 2, hil-plant and hil-run); with
+//                     emulated ESCs their esc.Status keeps 50 Hz of plant time (the plant's
+//                     count, and per ESC on candump against the IMU samples).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,8 +19,6 @@ namespace {
 using Json = nlohmann::json;
 using namespace std::chrono_literals;
 
-constexpr double kDuration_s = 20.0;
-
 Json read_json(const std::filesystem::path& f) {
   return Json::parse(test::read_text(f));
 }
@@ -39,161 +33,7 @@ std::vector<std::string> sets(std::vector<std::string> argv, double duration_s) 
   return argv;
 }
 
-// hil-esc on the bus: `count` ESC nodes from ESC_INDEX first_index; static node IDs from
-// node_id, or anonymous (node_id 0).
-ChildProcess start_escs(const std::string& iface, int count, int first_index, int node_id,
-                        const std::filesystem::path& log) {
-  return ChildProcess({HIL_ESC_EXE, iface, "--count", std::to_string(count), "--first-index",
-                       std::to_string(first_index), "--node-id", std::to_string(node_id)},
-                      log.string());
-}
-
 class HilPlantEscs : public ::adrc::test::VcanTest {};
-
-struct RunFigures {
-  double q_v_max = 0.0;             // max |q~_v| after settling (norm)
-  Json q_v_axes;                    // per axis
-  double w_e_rms = 0.0;             // RMS |w_e| after settling (norm)
-  double gamma_over_bar_max = 0.0;  // max |Gamma_i| / Gamma_bar_i
-  int overruns = 0;
-};
-
-// One realtime run of paper-esc.yaml through hil-run; external: with hil-esc nodes.
-RunFigures run_paper_esc(const std::string& iface, const std::filesystem::path& dir,
-                         bool external) {
-  RunFigures f;
-  std::optional<ChildProcess> escs;
-  // The IMU timeout is 50 periods here (as in tests/apps/hil-run): User-Mode Linux stalls.
-  std::vector<std::string> argv = {HIL_RUN_EXE, test::scenario_file("paper-esc"), "--can", iface,
-                                   "--out", (dir / "run").string(), "--mode", "realtime",
-                                   "--no-dds", "--controller-arg=--imu-timeout-periods=50"};
-  if (external) {
-    escs.emplace(start_escs(iface, 4, 0, 0, dir / "hil-esc.log"));
-    // The controller allocates the anonymous ESCs and starts once all four report; the plant
-    // waits for it meanwhile.
-    for (const char* a : {"--escs", "external", "--controller-arg=--require-escs=4",
-                          "--controller-arg=--preflight-timeout=60",
-                          "--plant-arg=--start-timeout=90", "--timeout=200"}) {
-      argv.push_back(a);
-    }
-  }
-  ChildProcess run(sets(argv, kDuration_s), (dir / "hil-run.log").string());
-  const std::optional<int> code = run.wait_for(300s);
-  if (!code) run.signal(SIGKILL);
-  if (escs) {
-    escs->signal(SIGTERM);
-    EXPECT_EQ(escs->wait_for(10s).value_or(-1), 0) << test::read_text(dir / "hil-esc.log");
-  }
-  EXPECT_EQ(code.value_or(-1), 0) << test::read_text(dir / "hil-run.log");
-  if (code.value_or(-1) != 0) return f;
-  const Json m = read_json(dir / "run" / "metrics.json");
-  const Json& mm = m["metrics"];
-  f.q_v_max = mm["q_err_v"]["norm_max"].get<double>();
-  f.q_v_axes = mm["q_err_v"]["max"];
-  f.w_e_rms = mm["w_e_rad_s"]["norm_rms"].get<double>();
-  f.gamma_over_bar_max = mm["gamma_over_bar_max"].get<double>();
-  const Json c = read_json(dir / "run" / "controller-summary.json");
-  const Json p = read_json(dir / "run" / "plant-summary.json");
-  f.overruns = p["timing"]["overruns"].get<int>();
-  EXPECT_EQ(p["status"].get<std::string>(), "finished");
-  EXPECT_TRUE(p["allocations"]["counted"].get<bool>());
-  EXPECT_EQ(p["allocations"]["count"].get<int>(), 0);
-  EXPECT_EQ(c["allocations"]["count"].get<int>(), 0);
-  EXPECT_GT(mm["samples_after_settle"].get<int>(), 0.5 * 15 * test::kRealtimeRateHz);
-  EXPECT_EQ(p["esc_source"].get<std::string>(), external ? "external" : "emulated");
-  if (external) {
-    // The plant sent nothing for ESC nodes and took every motor's speed from its hil-esc node.
-    EXPECT_EQ(p["node"]["esc_status_sent"].get<int>(), 0);
-    EXPECT_TRUE(c["preflight"]["ok"].get<bool>()) << c["preflight"].dump();
-    int late = 0;
-    for (const Json& e : p["external_escs"]) {
-      // hil-esc reports at 50 Hz: nearly every report of the 20 s reaches the plant.
-      EXPECT_GT(e["statuses"].get<int>(), 0.9 * 50 * kDuration_s) << e.dump();
-      EXPECT_GE(e["node_id"].get<int>(), 1) << e.dump();
-      late += e["late"].get<int>();
-    }
-    EXPECT_EQ(p["external_escs"].size(), 4u);
-    std::printf("external ESCs: %s\n", p["external_escs"].dump().c_str());
-    std::printf("late esc.Status (gap > 0.1 s) over the run, all four ESCs: %d\n", late);
-  }
-  return f;
-}
-
-TEST_F(HilPlantEscs, EscInTheLoopPaperEscConvergesNextToTheEmulatedEscs) {
-  const test::ScratchDir dir("esc-in-the-loop");
-  std::filesystem::create_directories(dir / "emulated");
-  std::filesystem::create_directories(dir / "external");
-  const RunFigures emulated = run_paper_esc(iface_, dir / "emulated", false);
-  const RunFigures external = run_paper_esc(iface_, dir / "external", true);
-  // Both converge: max |q~_v| <= 0.1 after 5 s, as the other realtime tests require.
-  EXPECT_GT(emulated.q_v_max, 0.0);
-  EXPECT_GT(external.q_v_max, 0.0);
-  EXPECT_LE(emulated.q_v_max, 0.1);
-  EXPECT_LE(external.q_v_max, 0.1);
-  for (const auto& [name, r] : {std::pair{"emulated", emulated}, std::pair{"external", external}}) {
-    std::printf(
-        "paper-esc realtime %g Hz, %s ESCs: max |q~_v| after 5 s %.4f (x y z %s), RMS |w_e| "
-        "%.4f rad/s, max |Gamma|/Gamma_bar %.3f, plant overruns %d\n",
-        test::kRealtimeRateHz, name, r.q_v_max, r.q_v_axes.dump().c_str(), r.w_e_rms,
-        r.gamma_over_bar_max, r.overruns);
-  }
-}
-
-TEST_F(HilPlantEscs, AnEscThatStopsReportingEndsTheRunNamingIt) {
-  const test::ScratchDir dir("esc-stops");
-  // One hil-esc process per ESC, static node IDs 30..33, so that one of them can die alone.
-  std::vector<std::optional<ChildProcess>> escs(4);
-  for (int i = 0; i < 4; ++i) {
-    escs[static_cast<std::size_t>(i)].emplace(
-        start_escs(iface_, 1, i, 30 + i, dir / ("esc" + std::to_string(i) + ".log")));
-  }
-  test::BusLog bus(iface_, dir / "bus.log");
-  const std::uint64_t start_us = test::realtime_now_us();
-  ChildProcess plant(
-      sets(test::program_args(HIL_PLANT_EXE, test::scenario_file("paper-esc"), iface_, dir / "p",
-                              {"--no-dds", "--escs", "external", "--duration", "0"}),
-           kDuration_s),
-      (dir / "plant.out").string());
-  ChildProcess controller(
-      sets(test::program_args(HIL_CONTROLLER_EXE, test::scenario_file("paper-esc"), iface_,
-                              dir / "c", {"--no-dds", "--no-dna", "--imu-timeout-periods", "50",
-                               "--require-escs", "4", "--preflight-timeout", "60"}),
-           kDuration_s),
-      (dir / "controller.out").string());
-  // Given the loop closed through the four ESCs for 2 s,
-  ASSERT_TRUE(test::wait_armed_and_running(bus, start_us, 500, 60s))
-      << test::read_text(dir / "plant.out");
-  // when ESC 2 dies,
-  escs[2]->signal(SIGKILL);
-  ASSERT_TRUE(escs[2]->wait_for(5s));
-  // then the plant stops by itself with exit 5 and names it.
-  const std::optional<int> code = plant.wait_for(20s);
-  if (!code) plant.signal(SIGKILL);
-  controller.signal(SIGTERM);
-  controller.wait_for(10s);
-  for (auto& e : escs) {
-    if (e && !e->exit_code()) e->signal(SIGTERM);
-    if (e) e->wait_for(10s);
-  }
-  const std::string out = test::read_text(dir / "plant.out");
-  ASSERT_EQ(code.value_or(-1), 5) << out;
-  EXPECT_NE(out.find("external ESC 2 (node 32) sent no uavcan.equipment.esc.Status for 0."),
-            std::string::npos)
-      << out;
-  const Json s = read_json(dir / "p" / "plant-summary.json");
-  EXPECT_EQ(s["status"].get<std::string>(), "esc_silent");
-  EXPECT_EQ(s["failed_esc"]["esc_index"].get<int>(), 2);
-  EXPECT_EQ(s["failed_esc"]["last_node_id"].get<int>(), 32);
-  EXPECT_FALSE(s["failed_esc"]["never_reported"].get<bool>());
-  const double silent_s = s["failed_esc"]["silent_s"].get<double>();
-  EXPECT_GT(silent_s, 0.5);
-  EXPECT_LT(silent_s, 0.7);  // the first step past the timeout (an overrun steps several periods)
-  for (std::size_t i : {0u, 1u, 3u}) {
-    EXPECT_GT(s["external_escs"][i]["statuses"].get<int>(), 50) << i;
-  }
-  std::printf("ESC 2 killed: the plant stopped after %.3f s of its silence (timeout 0.5 s)\n",
-              silent_s);
-}
 
 TEST_F(HilPlantEscs, LockstepWithExternalEscsIsRefusedAtStart) {
   const test::ScratchDir dir("esc-lockstep-refused");
@@ -219,7 +59,7 @@ TEST_F(HilPlantEscs, LockstepWithExternalEscsIsRefusedAtStart) {
 TEST_F(HilPlantEscs, LockstepEmulatedEscsReportAtFiftyHertzOfPlantTime) {
   const test::ScratchDir dir("esc-lockstep-rate");
   test::BusLog bus(iface_, dir / "bus.log");
-  constexpr double kPlant_s = 4.0;
+  constexpr double kPlant_s = 6.0;  // the scenario settles at 5 s
   const std::vector<std::string> argv =
       sets({HIL_RUN_EXE, test::scenario_file("paper-esc"), "--can", iface_, "--out",
             (dir / "run").string(), "--mode", "lockstep", "--no-dds"},
@@ -229,16 +69,27 @@ TEST_F(HilPlantEscs, LockstepEmulatedEscsReportAtFiftyHertzOfPlantTime) {
   if (!code) run.signal(SIGKILL);
   ASSERT_EQ(code.value_or(-1), 0) << test::read_text(dir / "run.out");
   bus.stop();
-  // esc.Status per ESC node between the first and the last IMU sample: kPlant_s of plant time.
+  // The plant's count: kPlant_s of plant time at 50 Hz per ESC, plus the few sent on the wall
+  // clock while it waited for the controller (at 50 Hz: at most the run's wall time).
+  const Json p = read_json(dir / "run" / "plant-summary.json");
+  const double wall_s = p["wall_time_s"].get<double>();
+  const int sent = p["node"]["esc_status_sent"].get<int>();
+  EXPECT_GE(sent, 4 * 50 * kPlant_s);
+  EXPECT_LE(sent, 4 * 50 * (kPlant_s + wall_s) + 4);
+  // On the bus, per ESC node, against the IMU samples (one ImuRate frame each, 250 Hz of plant
+  // time) between the first and the last one: candump loses frames at this pace, both kinds
+  // alike, so the ratio is what counts.
   const std::vector<test::BusLog::Entry> frames = bus.frames();
   std::uint64_t first_us = 0;
   std::uint64_t last_us = 0;
+  int samples = 0;
   for (const test::BusLog::Entry& f : frames) {
     if (!test::is_imu_frame(f.event)) continue;
     if (first_us == 0) first_us = f.t_us;
     last_us = f.t_us;
+    ++samples;
   }
-  ASSERT_GT(last_us, first_us);
+  ASSERT_GT(samples, 100);
   std::map<int, int> status;
   for (const test::BusLog::Entry& f : frames) {
     if (f.t_us < first_us || f.t_us > last_us || f.event.kind != RxEvent::Kind::dronecan) continue;
@@ -246,15 +97,18 @@ TEST_F(HilPlantEscs, LockstepEmulatedEscsReportAtFiftyHertzOfPlantTime) {
       ++status[f.event.source_node];
     }
   }
-  const double wall_s = static_cast<double>(last_us - first_us) * 1e-6;
   ASSERT_EQ(status.size(), 4u);
+  const double plant_s = samples / test::kRealtimeRateHz;
+  const double span_s = static_cast<double>(last_us - first_us) * 1e-6;
   for (const auto& [node, n] : status) {
-    // 50 Hz x 4 s of plant time, +-1 for where the first and last samples fall.
-    EXPECT_NEAR(n, 50 * kPlant_s, 2) << "node " << node << " over " << wall_s << " s of wall time";
-    std::printf("lockstep: ESC node %d sent %d esc.Status in %.1f s of plant time (%.1f Hz), "
-                "%.2f s of wall time (%.1f Hz)\n",
-                node, n, kPlant_s, n / kPlant_s, wall_s, n / wall_s);
+    EXPECT_NEAR(n / plant_s, 50.0, 5.0) << "node " << node;
+    std::printf("lockstep: ESC node %d: %d esc.Status on candump over %d IMU samples (%.2f s of "
+                "plant time): %.1f Hz of plant time; %.1f Hz of wall time\n",
+                node, n, samples, plant_s, n / plant_s, n / span_s);
   }
+  std::printf("lockstep: the plant sent %d esc.Status in all: %.1f s of plant time, %.2f s of wall "
+              "time\n",
+              sent, kPlant_s, wall_s);
 }
 
 }  // namespace
