@@ -60,7 +60,8 @@ void add_bus_service_options(CLI::App& app, BusServiceOptions& o) {
                "no preflight: run without waiting for the ESCs' esc.Status")
       ->excludes(require);
   app.add_option("--preflight-timeout", o.preflight_timeout_s,
-                 "how long the preflight waits for the ESCs [s]")
+                 "how long the preflight waits for the ESCs [s] (as long as hil-plant waits for the "
+                 "controller: the two start together under hil-run, and slowly in User-Mode Linux)")
       ->check(CLI::Range(0.1, 600.0))
       ->capture_default_str();
   app.add_option("--esc-timeout", o.esc_timeout_s,

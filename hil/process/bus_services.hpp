@@ -46,7 +46,7 @@ struct BusServiceOptions {
   int require_escs = -1;             // --require-escs N: ESC indices 0..N-1 must report (0: off;
                                      // -1: the mixer's ESC count in esc actuation, 0 in torque)
   bool esc_check = true;             // --no-esc-check: no preflight at all
-  double preflight_timeout_s = 5.0;  // --preflight-timeout
+  double preflight_timeout_s = 30.0;  // --preflight-timeout (as hil-plant's --start-timeout)
   double esc_timeout_s = 0.5;        // --esc-timeout: esc.Status silence while armed [s]
   bool esc_silence_failsafe = false;  // --esc-silence-failsafe: such a silence is a failsafe
 };
