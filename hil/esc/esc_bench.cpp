@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 
@@ -84,6 +85,14 @@ std::vector<EscNodeConfig> esc_node_configs(const EscBenchOptions& o) {
   if (!base) {
     throw ConfigError(
         {kOwner, "--uid-base", -1, o.uid_base, "32 hex digits", "", "is not a unique ID"});
+  }
+  if (!o.state_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.state_dir, ec);
+    if (ec || !std::filesystem::is_directory(o.state_dir)) {
+      throw ConfigError({kOwner, "--state", -1, o.state_dir, "a folder it can create or write", "",
+                         "is not a folder (" + ec.message() + ")"});
+    }
   }
   const sim::ScenarioConfig scenario =
       sim::load_scenario(find_data_file(o.scenario, "scenarios", ".yaml"));

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -100,6 +101,21 @@ int run_command(const std::vector<std::string>& argv, std::chrono::milliseconds 
   if (auto rc = child.wait(timeout)) return *rc;
   child.signal(SIGKILL);
   return child.wait(std::chrono::seconds(5)).value_or(-1);
+}
+
+std::optional<std::string> wait_for_line(ChildProcess& p, const std::string& needle,
+                                         std::chrono::milliseconds timeout,
+                                         std::vector<std::string>* seen) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        end - std::chrono::steady_clock::now());
+    auto line = p.read_line(std::max(left, std::chrono::milliseconds(1)));
+    if (!line) return std::nullopt;
+    if (seen) seen->push_back(*line);
+    if (line->find(needle) != std::string::npos) return line;
+  }
+  return std::nullopt;
 }
 
 }  // namespace adrc::test

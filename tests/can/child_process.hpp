@@ -32,6 +32,12 @@ class ChildProcess {
   std::optional<int> status_;
 };
 
+// Reads the child's lines until one contains `needle` (returns it), its output ends or the
+// timeout; each line read goes to `seen` when given.
+std::optional<std::string> wait_for_line(ChildProcess& p, const std::string& needle,
+                                         std::chrono::milliseconds timeout,
+                                         std::vector<std::string>* seen = nullptr);
+
 // Runs argv to completion (at most `timeout`, then killed) and returns its exit code.
 int run_command(const std::vector<std::string>& argv,
                 std::chrono::milliseconds timeout = std::chrono::seconds(20));

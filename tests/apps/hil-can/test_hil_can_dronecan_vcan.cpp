@@ -30,6 +30,7 @@
 namespace dc = adrc::can::dronecan;
 using adrc::can::Frame;
 using adrc::test::ChildProcess;
+using adrc::test::wait_for_line;
 using Json = nlohmann::json;
 using namespace std::chrono_literals;
 
@@ -101,22 +102,6 @@ std::string temp_dir() {
                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
   std::filesystem::create_directories(dir);
   return dir.string();
-}
-
-// Reads the child's lines until one contains `needle` (returns it) or the timeout.
-std::optional<std::string> wait_for_line(ChildProcess& p, const std::string& needle,
-                                         std::chrono::milliseconds timeout,
-                                         std::vector<std::string>* seen = nullptr) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-        end - std::chrono::steady_clock::now());
-    auto line = p.read_line(std::max(left, 1ms));
-    if (!line) return std::nullopt;
-    if (seen) seen->push_back(*line);
-    if (line->find(needle) != std::string::npos) return line;
-  }
-  return std::nullopt;
 }
 
 class HilCanDronecanVcan : public adrc::test::VcanTest {

@@ -35,6 +35,7 @@
 namespace dc = adrc::can::dronecan;
 using adrc::can::Frame;
 using adrc::test::ChildProcess;
+using adrc::test::wait_for_line;
 using Json = nlohmann::json;
 using namespace std::chrono_literals;
 
@@ -59,20 +60,6 @@ std::string uid_hex(unsigned k) {
   char buf[33];
   dc::format_unique_id(*id, buf);
   return buf;
-}
-
-// Reads the child's lines until one contains `needle` (returns it) or the timeout.
-std::optional<std::string> wait_for_line(ChildProcess& p, const std::string& needle,
-                                         std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-        end - std::chrono::steady_clock::now());
-    auto line = p.read_line(std::max(left, 1ms));
-    if (!line) return std::nullopt;
-    if (line->find(needle) != std::string::npos) return line;
-  }
-  return std::nullopt;
 }
 
 // "esc K: allocated node N" -> N.
