@@ -33,18 +33,7 @@ Json read_json(const std::filesystem::path& p) {
   return Json::parse(f);
 }
 
-std::optional<std::string> wait_for_line(adrc::test::ChildProcess& p, const std::string& needle,
-                                         std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-        end - std::chrono::steady_clock::now());
-    auto line = p.read_line(std::max(left, 1ms));
-    if (!line) return std::nullopt;
-    if (line->find(needle) != std::string::npos) return line;
-  }
-  return std::nullopt;
-}
+using ::adrc::test::wait_for_line;
 
 class HilControllerEscs : public ::adrc::test::VcanTest {
  protected:
