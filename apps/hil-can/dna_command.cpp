@@ -8,17 +8,7 @@
 #include "can/allocation_file.hpp"
 
 namespace adrc::hil_can {
-namespace {
-
 namespace dc = can::dronecan;
-
-std::string uid_text(const dc::UniqueId& id) {
-  char buf[33];
-  dc::format_unique_id(id, buf);
-  return buf;
-}
-
-}  // namespace
 
 std::string format_dna_event(const can::DnaEvent& ev, double t_s, bool json) {
   using Kind = can::DnaEvent::Kind;
@@ -29,14 +19,14 @@ std::string format_dna_event(const can::DnaEvent& ev, double t_s, bool json) {
     switch (ev.kind) {
       case Kind::allocated:
         j["node_id"] = ev.node_id;
-        j["unique_id"] = uid_text(ev.unique_id);
+        j["unique_id"] = dc::unique_id_text(ev.unique_id);
         j["preferred_node_id"] = ev.preferred_node_id;
         j["new_entry"] = ev.new_entry;
         break;
       case Kind::identified:
       case Kind::mock_entry:
         j["node_id"] = ev.node_id;
-        j["unique_id"] = uid_text(ev.unique_id);
+        j["unique_id"] = dc::unique_id_text(ev.unique_id);
         j["text"] = ev.text;
         break;
       case Kind::other_allocator:
@@ -54,13 +44,13 @@ std::string format_dna_event(const can::DnaEvent& ev, double t_s, bool json) {
   switch (ev.kind) {
     case Kind::allocated:
       s += "allocated node " + std::to_string(ev.node_id) + " to unique ID " +
-           uid_text(ev.unique_id) + " (asked for " +
+           dc::unique_id_text(ev.unique_id) + " (asked for " +
            (ev.preferred_node_id == 0 ? std::string("any") : std::to_string(ev.preferred_node_id)) +
            (ev.new_entry ? "; new entry)" : "; known unique ID)");
       break;
     case Kind::identified:
       s += "node " + std::to_string(ev.node_id) + " ('" + ev.text + "', unique ID " +
-           uid_text(ev.unique_id) + ") is on the bus: recorded, its ID is never handed out";
+           dc::unique_id_text(ev.unique_id) + ") is on the bus: recorded, its ID is never handed out";
       break;
     case Kind::mock_entry:
       s += "node " + std::to_string(ev.node_id) + " is on the bus (" + ev.text +

@@ -15,12 +15,6 @@ namespace dc = can::dronecan;
 
 constexpr std::uint64_t kOfflineUs = std::uint64_t{dc::NodeStatus::kOfflineTimeoutMs} * 1000;
 
-std::string uid_text(const dc::UniqueId& id) {
-  char buf[33];
-  dc::format_unique_id(id, buf);
-  return buf;
-}
-
 bool online(const NodeList::Node& n, std::uint64_t now_us) {
   return now_us < n.last_seen_us + kOfflineUs;
 }
@@ -108,7 +102,7 @@ std::string format_node_table(const NodeList& list, std::uint64_t now_us) {
       sw = software_version_text(n.info->software_version);
       hw = std::to_string(n.info->hardware_version.major) + "." +
            std::to_string(n.info->hardware_version.minor);
-      uid = uid_text(n.info->hardware_version.unique_id);
+      uid = dc::unique_id_text(n.info->hardware_version.unique_id);
     } else if (n.info_failed) {
       name = "(no GetNodeInfo answer)";
     }
@@ -160,7 +154,7 @@ Json node_list_json(const NodeList& list, std::uint64_t now_us) {
       }
       j["software_version"] = swj;
       j["hardware_version"] = Json{{"major", hw.major}, {"minor", hw.minor}};
-      j["unique_id"] = uid_text(hw.unique_id);
+      j["unique_id"] = dc::unique_id_text(hw.unique_id);
       j["certificate_of_authenticity_bytes"] = hw.certificate_of_authenticity.len;
     } else {
       j["name"] = nullptr;

@@ -194,6 +194,12 @@ void format_unique_id(const UniqueId& id, char (&out)[33]) noexcept {
   out[32] = '\0';
 }
 
+std::string unique_id_text(const UniqueId& id) {
+  char buf[33];
+  format_unique_id(id, buf);
+  return buf;
+}
+
 std::optional<UniqueId> parse_unique_id(std::string_view text) noexcept {
   const auto nibble = [](char c) -> int {
     if (c >= '0' && c <= '9') return c - '0';

@@ -30,6 +30,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include "can/dronecan/dsdl.hpp"
@@ -153,6 +154,8 @@ std::string_view node_type_name(std::uint16_t data_type_id, TransferKind kind) n
 
 // The unique ID as 32 lowercase hex digits (into `out`, 33 bytes with the terminator).
 void format_unique_id(const UniqueId& id, char (&out)[33]) noexcept;
+// The same as a string, for logs, tables and JSON. Not RT-safe (allocates).
+std::string unique_id_text(const UniqueId& id);
 // Parses 32 hex digits (case-insensitive, optional ':' or '-' between bytes). Pure.
 std::optional<UniqueId> parse_unique_id(std::string_view text) noexcept;
 

@@ -21,12 +21,6 @@ namespace dc = can::dronecan;
 
 constexpr std::uint64_t kMaxWaitUs = 100'000;
 
-std::string uid_hex(const dc::UniqueId& id) {
-  char buf[33];
-  dc::format_unique_id(id, buf);
-  return buf;
-}
-
 }  // namespace
 
 void add_esc_bench_options(CLI::App& app, EscBenchOptions& o) {
@@ -104,7 +98,7 @@ std::vector<EscNodeConfig> esc_node_configs(const EscBenchOptions& o) {
     c.node_id = static_cast<std::uint8_t>(o.node_id == 0 ? 0 : o.node_id + k);
     c.preferred_node_id =
         static_cast<std::uint8_t>(o.preferred_node_id == 0 ? 0 : o.preferred_node_id + k);
-    if (!o.state_dir.empty()) c.state_file = o.state_dir + "/" + uid_hex(c.unique_id) + ".params";
+    if (!o.state_dir.empty()) c.state_file = o.state_dir + "/" + dc::unique_id_text(c.unique_id) + ".params";
     c.name = o.name;
     c.esc_index = static_cast<std::uint8_t>(o.first_index + k);
     c.command_timeout_ms = o.command_timeout_ms;
@@ -124,7 +118,7 @@ int run_esc_bench(const std::vector<EscNodeConfig>& configs, int first_index,
   for (std::size_t k = 0; k < configs.size(); ++k) {
     const std::string prefix = "esc " + std::to_string(first_index + static_cast<int>(k)) + ": ";
     const EscNodeConfig& c = configs[k];
-    out << prefix << "unique ID " << uid_hex(c.unique_id) << ", ESC_INDEX " << int{c.esc_index}
+    out << prefix << "unique ID " << dc::unique_id_text(c.unique_id) << ", ESC_INDEX " << int{c.esc_index}
         << (c.state_file.empty() ? std::string(", no state file") : ", state " + c.state_file)
         << ", motor w_max " << c.motor.w_max_rad_s << " rad/s tau " << c.motor.tau_motor_s * 1e3
         << " ms, on " << c.iface << std::endl;

@@ -13,12 +13,6 @@ namespace dc = can::dronecan;
 
 constexpr std::uint64_t kSpinUs = 50'000;
 
-std::string uid_text(const dc::UniqueId& id) {
-  char buf[33];
-  dc::format_unique_id(id, buf);
-  return buf;
-}
-
 std::string seconds_text(double s) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.1f s", s);
@@ -168,10 +162,10 @@ BusServices::BusServices(const BusServiceOptions& options, const std::string& if
           const double t = static_cast<double>(ev.timestamp_us - start_us_) / 1e6;
           Json j{{"event", can::to_string(ev.kind)}, {"t_s", t}, {"node_id", ev.node_id}};
           if (ev.kind == can::DnaEvent::Kind::allocated) {
-            j["unique_id"] = uid_text(ev.unique_id);
+            j["unique_id"] = dc::unique_id_text(ev.unique_id);
             j["preferred_node_id"] = ev.preferred_node_id;
             std::fprintf(stderr, "hil-controller: dna: node %u allocated to unique ID %s (asked for %u)\n",
-                         ev.node_id, uid_text(ev.unique_id).c_str(), ev.preferred_node_id);
+                         ev.node_id, dc::unique_id_text(ev.unique_id).c_str(), ev.preferred_node_id);
           } else if (ev.kind == can::DnaEvent::Kind::other_allocator) {
             j["source_node"] = ev.source;
             std::fprintf(stderr,
