@@ -269,6 +269,22 @@ Json plant_summary(const RunInfo& info, const rt::RtSetupReport& report, const P
   }
   j["escs"] = esc;
   j["esc_source"] = node.external_escs() ? "external" : "emulated";
+  if (node.config().plant.actuation.mode == plant::ActuationMode::esc && !node.external_escs()) {
+    // The emulated ESCs' nodes: static, allocated, or still anonymous at the end.
+    Json nodes = Json::array();
+    for (std::size_t i = 0; i < node.escs().config().count; ++i) {
+      const EscNodeState& e = node.esc_node(i);
+      nodes.push_back(Json{{"index", i},
+                           {"node_id", e.node_id == 0 ? Json(nullptr) : Json(e.node_id)},
+                           {"id", node.config().esc_static_node_ids
+                                      ? "static"
+                                      : (e.allocated ? "allocated" : "anonymous")}});
+    }
+    j["esc_nodes"] = nodes;
+    n["allocation_requests"] = c.allocation_requests;
+    n["allocation_messages"] = c.allocation_messages;
+    j["node"] = n;
+  }
   if (node.external_escs()) {
     // What the real ESCs reported: the motor speeds of this run came from these.
     Json ext = Json::array();

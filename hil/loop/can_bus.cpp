@@ -37,10 +37,13 @@ can::Options bus_options(BusRole role, bool fd) {
                  dronecan_message_filter(dc::ArmingStatus::kDataTypeId),
                  dronecan_message_filter(dc::NodeStatus::kDataTypeId)};
   } else {
+    // The emulated ESCs' allocation: the other allocatees' requests and the server's answers.
     o.filters = {bench_id(bench::kTorqueCommandId), bench_id(bench::kTorqueCommandFdId),
                  dronecan_message_filter(dc::RawCommand::kDataTypeId),
                  dronecan_message_filter(dc::ArmingStatus::kDataTypeId),
-                 dronecan_message_filter(dc::NodeStatus::kDataTypeId)};
+                 dronecan_message_filter(dc::NodeStatus::kDataTypeId),
+                 can::dronecan_anonymous_filter(dc::Allocation::kDataTypeId),
+                 dronecan_message_filter(dc::Allocation::kDataTypeId)};
   }
   // Room for a few hundred frames: a descheduled loop must not lose its commands.
   o.rcvbuf_bytes = 256 * 1024;

@@ -76,9 +76,11 @@ bool PlantLoop::wait_for_controller(const rt::StopFlag& stop) noexcept {
       return false;
     }
     tx_.clear();
-    node_.housekeeping(now, tx_);  // the plant's NodeStatus while it waits
+    node_.housekeeping(now, tx_);  // NodeStatus, the ESCs' allocation and esc.Status meanwhile
     if (!tx_.empty()) bus_.send(tx_);
-    if (bus_.receive(frame_, std::min(give_up - now, config_.max_wait_ns), time_) ==
+    const std::int64_t wait_ns =
+        node_.allocating() ? PlantNode::kAllocationPollNs : config_.max_wait_ns;
+    if (bus_.receive(frame_, std::min(give_up - now, wait_ns), time_) ==
         can::RecvStatus::frame) {
       ++result_.frames_received;
       node_.on_frame(frame_, node_.plant_time_ns());

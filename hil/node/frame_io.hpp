@@ -16,6 +16,7 @@
 
 #include "can/bench_frames.hpp"
 #include "can/dronecan/messages.hpp"
+#include "can/dronecan/protocol_types.hpp"
 #include "can/frame.hpp"
 
 namespace adrc::hil {
@@ -101,12 +102,16 @@ struct RxEvent {
   enum class Kind : std::uint8_t {
     bench,        // `bench` holds a decoded bench frame
     dronecan,     // `dronecan` holds a decoded message from `source_node`
+    allocation,   // `allocation` holds a uavcan.protocol.dynamic_node_id.Allocation (`anonymous`:
+                  // an allocatee's request; else the server's, from `source_node`)
     in_progress,  // a frame of a multi-frame DroneCAN transfer (or its duplicate-free remainder)
     rejected,     // failed decoding (counted by kind in the counters)
   };
   Kind kind = Kind::rejected;
   can::bench::Message bench;
   can::dronecan::Message dronecan;
+  can::dronecan::Allocation allocation;
+  bool anonymous = false;
   std::uint8_t source_node = 0;
   std::uint8_t transfer_id = 0;
 };

@@ -62,7 +62,61 @@ PlantNode::PlantNode(const PlantNodeConfig& config)
       esc_mode_(config_.plant.actuation.mode == plant::ActuationMode::esc),
       external_escs_(esc_mode_ && config_.plant.actuation.escs == plant::EscSource::external),
       status_period_ns_(std::llround(1e9 / config_.esc_status_rate_hz)),
-      node_status_period_ns_(std::llround(1e9 / config_.node_status_rate_hz)) {}
+      node_status_period_ns_(std::llround(1e9 / config_.node_status_rate_hz)) {
+  if (!emulated_escs()) return;
+  for (std::size_t i = 0; i < config_.esc.count; ++i) {
+    const auto preferred = static_cast<std::uint8_t>(config_.esc_node_id_base + i);
+    if (config_.esc_static_node_ids) {
+      esc_nodes_[i].node_id = preferred;
+      continue;
+    }
+    // As hil-esc's (hil/esc/esc_node.hpp): the unique ID counts up from the base, and each ESC
+    // has its own request timing.
+    dc::UniqueId uid = config_.esc_unique_id_base;
+    uid.back() = static_cast<std::uint8_t>(uid.back() + i);
+    allocatees_[i].emplace(dc::AllocateeConfig{uid, preferred, 30, 0x706c616e74ULL + i});
+  }
+}
+
+bool PlantNode::esc_nodes_ready() const noexcept {
+  for (std::size_t i = 0; i < config_.esc.count; ++i) {
+    if (esc_nodes_[i].node_id == 0) return false;
+  }
+  return true;
+}
+
+void PlantNode::on_allocation(const dc::Allocation& msg, bool anonymous, std::size_t except,
+                              std::uint64_t now_us) noexcept {
+  for (std::size_t i = 0; i < config_.esc.count; ++i) {
+    std::optional<dc::NodeIdAllocatee>& a = allocatees_[i];
+    if (i == except || !a || a->allocated()) continue;
+    a->on_allocation(msg, anonymous, now_us);
+    if (a->allocated()) {
+      esc_nodes_[i].node_id = a->node_id();
+      esc_nodes_[i].allocated = true;
+    }
+  }
+}
+
+void PlantNode::poll_allocatees(std::int64_t node_clock_ns, TxBatch& tx) noexcept {
+  const auto now_us = static_cast<std::uint64_t>(std::max<std::int64_t>(0, node_clock_ns) / 1000);
+  for (std::size_t i = 0; i < config_.esc.count; ++i) {
+    std::optional<dc::NodeIdAllocatee>& a = allocatees_[i];
+    if (!a || a->allocated()) continue;
+    if (!a->next_event_us()) a->start(now_us);  // rule A, at the first housekeeping
+    const std::optional<can::Frame> f = a->poll(now_us);
+    if (!f) continue;
+    tx.push(*f);
+    ++counters_.allocation_requests;
+    // The other ESCs hear it, as on the bus (one socket does not hear its own frames).
+    dc::Allocation msg;
+    const std::size_t tail = f->len > 0 ? f->len - 1u : 0u;  // the tail byte
+    if (dc::decode(std::span<const std::uint8_t>(f->data.data(), tail), msg) ==
+        dc::DecodeStatus::ok) {
+      on_allocation(msg, /*anonymous=*/true, i, now_us);
+    }
+  }
+}
 
 std::int64_t PlantNode::plant_time_ns() const noexcept {
   return static_cast<std::int64_t>(std::llround(plant_.state().t_s * 1e9));
@@ -96,6 +150,15 @@ PlantRx PlantNode::on_frame(const can::Frame& frame, std::int64_t now_ns) noexce
     torque_timed_out_ = false;
     torque_counter_ = rx.counter;
     torque_rx_ns_ = now_ns;
+    return rx;
+  }
+  if (ev.kind == RxEvent::Kind::allocation) {
+    // Not the controller's run traffic (its allocation server speaks under its node ID).
+    ++counters_.allocation_messages;
+    if (allocating()) {
+      on_allocation(ev.allocation, ev.anonymous, kMaxEscs,
+                    static_cast<std::uint64_t>(std::max<std::int64_t>(0, node_clock_ns_) / 1000));
+    }
     return rx;
   }
   if (ev.kind != RxEvent::Kind::dronecan) return rx;
@@ -243,7 +306,9 @@ void PlantNode::housekeeping(std::int64_t esc_clock_ns, std::int64_t node_clock_
     start_ns_ = node_clock_ns;
     next_node_status_ns_ = node_clock_ns;
   }
-  if (esc_mode_ && !external_escs_) {
+  node_clock_ns_ = node_clock_ns;
+  if (allocating()) poll_allocatees(node_clock_ns, tx);
+  if (emulated_escs()) {
     const auto count = static_cast<std::int64_t>(config_.esc.count);
     const std::int64_t spacing_ns = status_period_ns_ / count;  // the ESCs staggered
     if (!esc_schedule_started_) {
@@ -264,10 +329,10 @@ void PlantNode::housekeeping(std::int64_t esc_clock_ns, std::int64_t node_clock_
     n.mode = dc::NodeStatus::kModeOperational;
     dronecan_.append(n, bench::kNodeStatusPriority, tx);
     ++counters_.node_status_sent;
-    if (esc_mode_ && !external_escs_) {
+    if (emulated_escs()) {
       for (std::size_t i = 0; i < config_.esc.count; ++i) {
-        dronecan_.append_from(n, bench::kNodeStatusPriority,
-                              static_cast<std::uint8_t>(config_.esc_node_id_base + i), tx);
+        if (esc_nodes_[i].node_id == 0) continue;  // anonymous: allocation requests only
+        dronecan_.append_from(n, bench::kNodeStatusPriority, esc_nodes_[i].node_id, tx);
         ++counters_.node_status_sent;
       }
     }
@@ -276,14 +341,14 @@ void PlantNode::housekeeping(std::int64_t esc_clock_ns, std::int64_t node_clock_
 }
 
 void PlantNode::send_esc_status(std::size_t esc, TxBatch& tx) noexcept {
+  if (esc_nodes_[esc].node_id == 0) return;  // anonymous: not yet
   EscReport r;
   r.speed_rad_s = plant_.state().motor_speed_rad_s[esc];
   r.applied_raw = esc_applied_[esc];
   r.battery_voltage_V = config_.battery_voltage_V;
   r.esc_index = static_cast<std::uint8_t>(esc);
   const dc::EscStatus st = esc_status_report(r, config_.plant.vehicle.motor);
-  dronecan_.append_from(st, bench::kEscStatusPriority,
-                        static_cast<std::uint8_t>(config_.esc_node_id_base + esc), tx);
+  dronecan_.append_from(st, bench::kEscStatusPriority, esc_nodes_[esc].node_id, tx);
   ++counters_.esc_status_sent;
 }
 

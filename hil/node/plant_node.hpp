@@ -15,6 +15,15 @@
 //                     `esc_status_late_ns` after the previous one; stale steps: steps whose held
 //                     speed was older than that) and esc_silence() names an ESC silent for longer
 //                     than `esc_silence_timeout_ns` (the loop ends the run on it).
+// Emulated ESC nodes (esc actuation, plant.actuation.escs = emulated) behave as the firmware
+// does (AM32, libcanard's example ESC): by default each starts anonymous and asks the bus's
+// allocation server (hil-controller, hil-can dna) for a node ID through
+// uavcan.protocol.dynamic_node_id.Allocation (can/dronecan/node_id_allocatee.hpp, preferring
+// esc_node_id_base + i, unique ID esc_unique_id_base + i); each hears the others' requests as it
+// would on the bus. Until it has an ID an ESC sends nothing but its requests (no esc.Status, no
+// NodeStatus); RawCommand and ArmingStatus, broadcasts, apply all the same. With
+// esc_static_node_ids the ESCs are nodes esc_node_id_base + i from the start. The allocation
+// runs on the housekeeping's node clock (the wall clock in lockstep too: the protocol's timing).
 // Times given to on_frame / step are the plant's clock (plant time in ns), so that a lockstep
 // run is deterministic; the housekeeping takes whatever clocks the caller runs it on (lockstep:
 // esc.Status on plant time, at its rate of plant time; NodeStatus on the wall clock, the bus's
@@ -37,6 +46,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "can/dronecan/node_id_allocatee.hpp"
 #include "control/attitude_controller.hpp"
 #include "control/reference_generator.hpp"
 #include "hil/node/esc_emulator.hpp"
@@ -46,6 +56,11 @@
 
 namespace adrc::hil {
 
+// The unique ID of the plant's ESC 0: "hil-plant-esc" in ASCII, zero padded (ESC i: + i, as
+// hil-esc's from its own base).
+inline constexpr can::dronecan::UniqueId kPlantEscUniqueIdBase = {
+    'h', 'i', 'l', '-', 'p', 'l', 'a', 'n', 't', '-', 'e', 's', 'c', 0, 0, 0};
+
 struct PlantNodeConfig {
   plant::PlantConfig plant;
   // The scenario's controller part: its nominal inertia and reference, for the truth's xi.
@@ -53,7 +68,9 @@ struct PlantNodeConfig {
   double step_period_s = 1e-3;  // plant step (realtime: its loop period), (0, 1] s
   double imu_rate_hz = 1000.0;  // sample instants k / rate (the plant's IMU config has the same)
   std::uint8_t node_id = can::bench::kPlantNodeId;
-  std::uint8_t esc_node_id_base = can::bench::kEscNodeIdBase;
+  std::uint8_t esc_node_id_base = can::bench::kEscNodeIdBase;  // ESC i: static or preferred + i
+  bool esc_static_node_ids = false;  // false: the emulated ESCs start anonymous and are allocated
+  can::dronecan::UniqueId esc_unique_id_base = kPlantEscUniqueIdBase;  // ESC i: + i
   std::uint8_t controller_node_id = can::bench::kControllerNodeId;
   bool fd = false;  // send ImuFd (else ImuRate + ImuAttitude)
   EscConfig esc;
@@ -91,6 +108,14 @@ struct PlantNodeCounters {
   std::uint64_t node_status_sent = 0;
   std::uint64_t esc_status_received = 0;  // external ESCs: every esc.Status heard
   std::uint64_t esc_status_ignored = 0;   // external ESCs: its esc_index beyond the ESC count
+  std::uint64_t allocation_messages = 0;  // Allocation heard (requests and the server's)
+  std::uint64_t allocation_requests = 0;  // sent by the emulated ESCs while anonymous
+};
+
+// One emulated ESC's node: its ID (0 while anonymous).
+struct EscNodeState {
+  std::uint8_t node_id = 0;
+  bool allocated = false;  // by the server (false for a static ID)
 };
 
 // What the plant heard from one external ESC (its esc_index), in plant time.
@@ -149,6 +174,16 @@ class PlantNode {
     return external_[i < kMaxEscs ? i : 0];
   }
 
+  // Emulated ESC i's node; every ESC has its node ID (static, or allocated); RT-safe.
+  const EscNodeState& esc_node(std::size_t i) const noexcept {
+    return esc_nodes_[i < kMaxEscs ? i : 0];
+  }
+  bool esc_nodes_ready() const noexcept;
+  // The allocation's timing wants the housekeeping at least this often while an ESC is anonymous
+  // (the loops wait no longer between calls). RT-safe.
+  static constexpr std::int64_t kAllocationPollNs = 5'000'000;
+  bool allocating() const noexcept { return emulated_escs() && !esc_nodes_ready(); }
+
   bool controller_seen() const noexcept { return counters_.controller_frames > 0; }
   std::int64_t plant_time_ns() const noexcept;
   std::uint64_t last_imu_index() const noexcept { return last_imu_index_; }
@@ -165,6 +200,10 @@ class PlantNode {
   void on_external_status(const can::dronecan::EscStatus& st, std::uint8_t source,
                           std::int64_t now_ns) noexcept;
   void count_stale_reports() noexcept;
+  bool emulated_escs() const noexcept { return esc_mode_ && !external_escs_; }
+  void on_allocation(const can::dronecan::Allocation& msg, bool anonymous, std::size_t except,
+                     std::uint64_t now_us) noexcept;
+  void poll_allocatees(std::int64_t node_clock_ns, TxBatch& tx) noexcept;
 
   PlantNodeConfig config_;
   plant::Plant plant_;
@@ -176,6 +215,10 @@ class PlantNode {
   bool esc_mode_;
   bool external_escs_;  // esc_mode_ with plant.actuation.escs = external
   std::array<ExternalEscState, kMaxEscs> external_{};
+  // Emulated ESC nodes: their IDs and, while anonymous, their allocatees.
+  std::array<EscNodeState, kMaxEscs> esc_nodes_{};
+  std::array<std::optional<can::dronecan::NodeIdAllocatee>, kMaxEscs> allocatees_{};
+  std::int64_t node_clock_ns_ = 0;  // the last housekeeping's node clock (allocation timing)
   // Held torque command.
   Vec3d torque_rx_{};
   bool torque_armed_ = false;

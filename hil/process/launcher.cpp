@@ -315,6 +315,12 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
   const std::vector<std::string> args = common_args(c);
   std::vector<std::string> plant_args = c.plant_args;  // --escs is the plant's alone
   if (c.escs) plant_args.insert(plant_args.begin(), {"--escs", escs_name(*c.escs)});
+  // Without the controller's allocation server the plant's ESCs could never leave the anonymous
+  // state: they take their static IDs instead.
+  if (std::find(c.controller_args.begin(), c.controller_args.end(), "--no-dna") !=
+      c.controller_args.end()) {
+    plant_args.push_back("--static-esc-ids");
+  }
   const std::string plant_log = c.out_dir + "/plant.log";
   const std::string controller_log = c.out_dir + "/controller.log";
   std::optional<ChildProcess> plant;

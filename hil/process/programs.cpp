@@ -161,9 +161,14 @@ void add_plant_options(CLI::App& app, PlantProgramOptions& o) {
       ->default_str(std::to_string(n.controller_node_id));
   app.add_option_function<int>(
          "--esc-node-id-base", [&n](int id) { n.esc_node_id_base = static_cast<std::uint8_t>(id); },
-         "DroneCAN node ID of ESC 0 (ESC i is this + i)")
+         "DroneCAN node ID of emulated ESC 0 (ESC i is this + i): the ID each asks for in the "
+         "allocation, or its static ID with --static-esc-ids")
       ->check(CLI::Range(1, 124))
       ->default_str(std::to_string(n.esc_node_id_base));
+  app.add_flag("--static-esc-ids", n.static_esc_ids,
+               "the emulated ESCs are static nodes --esc-node-id-base + i from the start (default: "
+               "anonymous at start, allocated by the bus's allocation server -- hil-controller's, "
+               "or hil-can dna -- as the firmware is; needed with hil-controller --no-dna)");
   app.add_option("--duration", o.duration_s,
                  "plant time to run [s] (default: the scenario's duration_s; realtime 0: until a "
                  "signal)")

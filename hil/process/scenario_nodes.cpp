@@ -81,6 +81,7 @@ PlantNodeConfig plant_node_config(const sim::ScenarioConfig& s, const PlantOptio
   c.node_id = o.node_id;
   c.controller_node_id = o.controller_node_id;
   c.esc_node_id_base = o.esc_node_id_base;
+  c.esc_static_node_ids = o.static_esc_ids;
   c.fd = o.fd;
   require_range("hil-plant", "--command-timeout", o.command_timeout_s, 0.001, 10.0, "s");
   c.esc.command_timeout_ns = static_cast<std::int64_t>(std::llround(o.command_timeout_s * 1e9));

@@ -29,6 +29,7 @@ struct PlantOptions {
   std::uint8_t node_id = can::bench::kPlantNodeId;
   std::uint8_t controller_node_id = can::bench::kControllerNodeId;
   std::uint8_t esc_node_id_base = can::bench::kEscNodeIdBase;
+  bool static_esc_ids = false;  // the emulated ESCs: static node IDs, not anonymous and allocated
   bool fd = false;
   RunMode mode = RunMode::realtime;
   double plant_rate_hz = 0.0;       // realtime step rate; 0 = the IMU rate

@@ -144,13 +144,14 @@ TEST_F(HilControllerEscTelemetry, PreflightFromTheMixerNamesTheMissingEscAndGoes
 TEST_F(HilControllerEscTelemetry, LockstepWithThePlantsEscsPassesThePreflightInEitherStartOrder) {
   for (const bool controller_first : {true, false}) {
     const test::ScratchDir dir(controller_first ? "esc-lockstep-c" : "esc-lockstep-p");
-    // Given hil-plant (esc actuation, its own four ESCs) and hil-controller in lockstep with the
-    // default preflight, started in either order,
+    // Given hil-plant (esc actuation, its own four ESCs, anonymous at start as by default) and
+    // hil-controller in lockstep with the default allocation server and preflight, started in
+    // either order,
     const auto plant_args = plant_argv(
         dir / "p", {"--actuation", "esc", "--mode", "lockstep", "--duration", "2"});
     const auto controller_args =
         // (30 s: a process takes seconds to start in User-Mode Linux)
-        controller_argv(dir / "c", {"--no-dds", "--mode", "lockstep", "--no-dna",
+        controller_argv(dir / "c", {"--no-dds", "--mode", "lockstep",
                                     "--preflight-timeout", "30"});
     std::optional<ChildProcess> plant, controller;
     if (controller_first) {
@@ -162,8 +163,9 @@ TEST_F(HilControllerEscTelemetry, LockstepWithThePlantsEscsPassesThePreflightInE
       std::this_thread::sleep_for(1s);
       controller.emplace(controller_args, (dir / "controller.out").string());
     }
-    // then the plant finishes its 2 s of plant time (no deadlock between the preflight and the
-    // plant's wait for the controller),
+    // then the controller allocates the plant's ESCs the IDs they ask for (20..23), and the
+    // plant finishes its 2 s of plant time (no deadlock between the allocation, the preflight and
+    // the plant's wait for the controller),
     const std::optional<int> plant_code = plant->wait_for(180s);
     ASSERT_TRUE(plant_code) << test::read_text(dir / "controller.out");
     EXPECT_EQ(*plant_code, 0) << test::read_text(dir / "plant.out");
@@ -175,6 +177,13 @@ TEST_F(HilControllerEscTelemetry, LockstepWithThePlantsEscsPassesThePreflightInE
               std::string::npos)
         << out;
     const Json s = read_json(dir / "c" / "controller-summary.json");
+    EXPECT_EQ(s["bus_services"]["allocations"].get<int>(), 4) << s.dump(2);
+    const Json p = read_json(dir / "p" / "plant-summary.json");
+    ASSERT_EQ(p["esc_nodes"].size(), 4u) << p.dump(2);
+    for (const Json& e : p["esc_nodes"]) {
+      EXPECT_EQ(e["id"].get<std::string>(), "allocated") << e.dump();
+      EXPECT_EQ(e["node_id"].get<int>(), 20 + e["index"].get<int>()) << e.dump();
+    }
     EXPECT_GE(s["node"]["steps"].get<int>(), 495) << s.dump(2);  // 2 s at 250 Hz
     // and esc.csv has the plant's ESCs (nodes 20..23).
     const std::vector<EscStatusRecord> rows = read_esc_csv(dir / "c");

@@ -72,7 +72,7 @@ TEST_F(HilControllerEscs, AllocatesAnAnonymousNodeDuringARunAndKeepsItsIdInTheTa
       plant.emplace(test::with_sets(test::program_args(HIL_PLANT_EXE, test::scenario_file("paper"),
                                                        iface_, log / "plant",
                                                        {"--actuation", "esc", "--duration", "0",
-                                                        "--no-dds"}),
+                                                        "--no-dds", "--static-esc-ids"}),
                                     test::rate_overrides()),
                     (dir / "plant.out").string());
     }

@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <optional>
 
 #include "alloc_counter.hpp"
+#include "can/dronecan/node_id_allocator.hpp"
 #include "common/config_error.hpp"
 #include "control/mixer.hpp"
 #include "hil/node/lockstep.hpp"
@@ -134,8 +136,15 @@ TEST(PlantNode, ImuFramesCarryTheSampleInstantAsCounter) {
   }
 }
 
+// ESC actuation with static ESC node IDs (kEscNodeIdBase + i), as --static-esc-ids.
+PlantNodeConfig static_esc_config() {
+  PlantNodeConfig c = test::plant_config(true);
+  c.esc_static_node_ids = true;
+  return c;
+}
+
 TEST(PlantNode, HousekeepingSendsEscStatusPerEscAndNodeStatusPerNode) {
-  PlantNode p(test::plant_config(true));
+  PlantNode p(static_esc_config());
   RxDispatcher rx;
   std::array<int, 4> status{};
   std::map<int, int> node_status;  // per source node
@@ -158,11 +167,93 @@ TEST(PlantNode, HousekeepingSendsEscStatusPerEscAndNodeStatusPerNode) {
   EXPECT_EQ(rx.counters().rejected, 0u);
 }
 
+// The default: the emulated ESCs start anonymous and are allocated, against the allocation
+// server's logic (can/dronecan/node_id_allocator.hpp) answering from the controller's node ID.
+TEST(PlantNode, EmulatedEscsStartAnonymousAndAreAllocatedTheIdsTheyAskFor) {
+  PlantNode p(test::plant_config(true));
+  ASSERT_FALSE(p.config().esc_static_node_ids);
+  EXPECT_TRUE(p.allocating());
+  dc::NodeIdAllocator server(dc::AllocatorConfig{bench::kControllerNodeId}, {}, nullptr);
+  DronecanSender controller(bench::kControllerNodeId);
+  RxDispatcher bus;  // what another node hears of the plant's frames
+  std::map<int, int> esc_status;   // per source node
+  std::map<int, int> node_status;  // per source node
+  std::uint64_t requests = 0;
+  std::int64_t ready_ns = -1;
+  for (std::int64_t t = 0; t < 20'000 * kMs; t += kMs) {
+    TxBatch tx;
+    p.housekeeping(t, tx);
+    for (const can::Frame& f : tx.view()) {
+      const RxEvent e = bus.dispatch(f, static_cast<std::uint64_t>(t / 1000));
+      if (e.kind == RxEvent::Kind::allocation) {
+        ASSERT_TRUE(e.anonymous);
+        ++requests;
+        const dc::AllocatorAction a = server.on_allocation(e.allocation, true, 0, t / 1000);
+        if (a.kind == dc::AllocatorAction::Kind::none) continue;
+        TxBatch answer;
+        ASSERT_EQ(controller.append(a.response, 30, answer), dc::TxStatus::ok);
+        for (const can::Frame& r : answer.view()) {
+          EXPECT_EQ(p.on_frame(r, 0).kind, PlantRx::Kind::other);
+        }
+        continue;
+      }
+      ASSERT_NE(e.kind, RxEvent::Kind::rejected);
+      if (e.kind != RxEvent::Kind::dronecan) continue;  // a multi-frame esc.Status's first frame
+      if (const auto* st = std::get_if<dc::EscStatus>(&e.dronecan)) {
+        // Only once that ESC has its ID, and from it.
+        EXPECT_EQ(e.source_node, p.esc_node(st->esc_index).node_id) << t;
+        EXPECT_NE(e.source_node, 0);
+        ++esc_status[e.source_node];
+      } else if (std::holds_alternative<dc::NodeStatus>(e.dronecan)) {
+        ++node_status[e.source_node];
+      }
+    }
+    if (ready_ns < 0 && p.esc_nodes_ready()) ready_ns = t;
+  }
+  ASSERT_GE(ready_ns, 0) << "requests " << requests;
+  EXPECT_FALSE(p.allocating());
+  EXPECT_EQ(server.counters().allocations, 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(p.esc_node(i).node_id, bench::kEscNodeIdBase + i) << i;  // the preferred IDs
+    EXPECT_TRUE(p.esc_node(i).allocated);
+    EXPECT_GT(esc_status[bench::kEscNodeIdBase + static_cast<int>(i)], 0) << i;
+    EXPECT_GT(node_status[bench::kEscNodeIdBase + static_cast<int>(i)], 0) << i;
+  }
+  EXPECT_EQ(esc_status.size(), 4u);
+  EXPECT_EQ(node_status.size(), 5u);  // the plant's own and the four ESCs'
+  // Three stages each at least: 12 requests, plus the abandoned and restarted ones.
+  EXPECT_GE(requests, 12u);
+  EXPECT_EQ(p.counters().allocation_requests, requests);
+  // The server's answers are not the controller's run traffic: the plant still waits for it.
+  EXPECT_FALSE(p.controller_seen());
+  // The specification's timing: 0.6..1.8 s per allocatee, one after another.
+  EXPECT_GT(ready_ns, 600 * kMs);
+  EXPECT_LT(ready_ns, 10'000 * kMs);
+  std::printf("four anonymous plant ESCs allocated after %.3f s (%llu requests)\n",
+              static_cast<double>(ready_ns) * 1e-9, static_cast<unsigned long long>(requests));
+}
+
+TEST(PlantNode, StaticEscIdsNeedNoAllocation) {
+  PlantNode p(static_esc_config());
+  EXPECT_FALSE(p.allocating());
+  TxBatch tx;
+  p.housekeeping(0, tx);
+  RxDispatcher bus;
+  for (const can::Frame& f : tx.view()) {
+    EXPECT_NE(bus.dispatch(f, 0).kind, RxEvent::Kind::allocation);
+  }
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(p.esc_node(i).node_id, bench::kEscNodeIdBase + i);
+    EXPECT_FALSE(p.esc_node(i).allocated);
+  }
+  EXPECT_EQ(p.counters().allocation_requests, 0u);
+}
+
 TEST(PlantNode, EscStatusKeepsItsRateOnItsOwnClockWhateverTheStepAndNodeStatusTheOther) {
   // Steps of 1, 4 (250 Hz) and 10 ms (100 Hz) of the esc.Status clock (plant time in lockstep)
   // over 1 s, while the NodeStatus clock (the wall clock) runs at a third of the speed.
   for (std::int64_t step_ms : {1, 4, 10}) {
-    PlantNode p(test::plant_config(true));
+    PlantNode p(static_esc_config());
     RxDispatcher rx;
     // Waiting on the wall clock first, far from plant time 0: then the schedule restarts.
     TxBatch before;
