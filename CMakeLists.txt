@@ -4,6 +4,7 @@
 #   control  <- plant  <- sim
 #   control, plant     <- sim <- apps
 #   can, rt, dds       <- apps
+#   can <- fault       <- sim (its YAML reader), apps/hil-fault
 # Tests, benchmarks and fuzzers depend on everything; nothing depends on them.
 cmake_minimum_required(VERSION 3.22)
 project(adrc_hil VERSION 0.1.0 LANGUAGES C CXX)
@@ -28,6 +29,7 @@ enable_testing()
 add_subdirectory(control)
 add_subdirectory(plant)
 add_subdirectory(can)
+add_subdirectory(fault)
 add_subdirectory(rt)
 add_subdirectory(dds)
 add_subdirectory(sim)
