@@ -1,8 +1,13 @@
 #include "sim/yaml_reader.hpp"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace adrc::sim {
 
@@ -252,6 +257,43 @@ void MapReader::finish() {
                         (allowed.empty() ? std::string("none") : allowed) + ")");
     }
   }
+}
+
+YAML::Node load_yaml(const std::string& text, const std::string& source_name) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw ScenarioError(source_name + ":" + std::to_string(e.mark.line + 1) +
+                        ": not valid YAML: nested more than " + std::to_string(e.depth() - 1) +
+                        " levels deep");
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(source_name + ":" + std::to_string(e.mark.line + 1) +
+                        ": not valid YAML: " + e.msg);
+  }
+}
+
+std::string read_yaml_file(const std::string& path, std::uintmax_t max_bytes,
+                           const std::string& what) {
+  namespace fs = std::filesystem;
+  const auto fail = [&](const std::string& why) {
+    throw ScenarioError(path + ": cannot read the " + what + ": " + why);
+  };
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) fail("no such file");
+  if (fs::is_directory(st)) fail("it is a directory");
+  if (!fs::is_regular_file(st)) fail("not a regular file");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) fail(ec.message());
+  if (size > max_bytes) {
+    fail(std::to_string(size) + " bytes, more than the " + std::to_string(max_bytes) +
+         " allowed");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail("cannot open it");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 }  // namespace adrc::sim

@@ -48,6 +48,15 @@ class YamlSource {
   std::map<std::string, YAML::Mark> marks_;
 };
 
+// Parses YAML text: a syntax error, or nesting deeper than the parser allows, becomes a
+// ScenarioError "source_name:line: not valid YAML: ...".
+YAML::Node load_yaml(const std::string& text, const std::string& source_name);
+
+// The text of a regular file of at most max_bytes (a directory, a device or a bigger file is
+// refused without reading it all); ScenarioError "path: cannot read the <what>: why".
+std::string read_yaml_file(const std::string& path, std::uintmax_t max_bytes,
+                           const std::string& what);
+
 // "map", "sequence", "scalar 'text'", "null": what a node is, for messages.
 std::string describe_node(const YAML::Node& node);
 

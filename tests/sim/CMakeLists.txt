@@ -1,6 +1,6 @@
-# tests for sim/: scenario loading, metrics, the CSV log and the offline loop (label unit), and
+# tests for sim/: scenario and fault plan loading, metrics, the CSV log and the offline loop (label unit), and
 # the hil-sim program with scripts/plot_run.py as real processes (label process).
-add_executable(test_sim test_log_row.cpp test_metrics.cpp test_scenario.cpp test_simulation.cpp)
+add_executable(test_sim test_fault_plan_yaml.cpp test_log_row.cpp test_metrics.cpp test_scenario.cpp test_simulation.cpp)
 target_link_libraries(test_sim PRIVATE sim adrc_alloc_counter GTest::gmock GTest::gtest_main)
 target_compile_definitions(test_sim PRIVATE ADRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 adrc_target_defaults(test_sim)
