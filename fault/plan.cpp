@@ -37,7 +37,8 @@ class Checker {
                                                      : prefix_;
   }
   [[noreturn]] void fail(const std::string& field, const std::string& problem) const {
-    throw PlanError(path(field), path(field) + ": " + problem);
+    const std::string p = path(field);
+    throw PlanError(p, p.empty() ? problem : p + ": " + problem);
   }
   [[noreturn]] void out_of_range(const std::string& field, double value,
                                  const std::string& allowed) const {
@@ -255,11 +256,15 @@ double Babble::frames_per_second() const noexcept {
 PlanError::PlanError(std::string field, const std::string& what)
     : std::invalid_argument(what), field_(std::move(field)) {}
 
+void validate_rule(const Rule& rule, const std::string& path) {
+  check_rule(Checker(path.empty() ? path : path + "."), rule);
+}
+
 void FaultPlan::validate() const {
   const Checker plan("");
   plan.count("queue_frames", queue_frames, 16, 1'000'000);
   for (std::size_t i = 0; i < rules.size(); ++i) {
-    check_rule(Checker("rules[" + std::to_string(i) + "]."), rules[i]);
+    validate_rule(rules[i], "rules[" + std::to_string(i) + "]");
   }
 }
 

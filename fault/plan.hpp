@@ -169,6 +169,10 @@ struct FaultPlan {
   void validate() const;
 };
 
+// Checks one rule; the fields of a PlanError are prefixed by `path` ("rules[2]", or "" for a rule
+// on its own: "drop.probability"). FaultPlan::validate() calls it for every rule.
+void validate_rule(const Rule& rule, const std::string& path);
+
 // A plan field out of range. field() is its path in the plan ("rules[2].drop.probability"), so
 // that a file reader can point at its line; what() is "<field> = <value> is not allowed (allowed:
 // <range>)" or "<field>: <problem>".

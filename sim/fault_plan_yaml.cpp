@@ -3,6 +3,8 @@
 #include "sim/fault_plan_yaml.hpp"
 
 #include <cctype>
+#include <cmath>
+#include <cstdio>
 #include <charconv>
 #include <filesystem>
 #include <fstream>
@@ -244,6 +246,96 @@ fault::Babble read_babble(MapReader m) {
   return b;
 }
 
+using Json = nlohmann::ordered_json;
+
+const char* directions_name(fault::Directions d) {
+  switch (d) {
+    case fault::Directions::to_plant:
+      return "to_plant";
+    case fault::Directions::to_controller:
+      return "to_controller";
+    case fault::Directions::both:
+      break;
+  }
+  return "both";
+}
+
+Json match_json(const fault::Match& m) {
+  static const char* formats[] = {"any", "standard", "extended"};
+  static const char* kinds[] = {"any", "classic", "fd"};
+  // IDs as plain numbers: the plan files read them back (a quoted "0x80" would be a string).
+  return Json{{"id", m.id},
+              {"mask", m.mask},
+              {"format", formats[static_cast<int>(m.format)]},
+              {"kind", kinds[static_cast<int>(m.kind)]}};
+}
+
+Json babble_json(const fault::Babble& b) {
+  static const char* patterns[] = {"fixed", "counter", "random"};
+  std::string data;
+  char byte[3];
+  for (std::size_t i = 0; i < b.frame.len && !b.frame.rtr; ++i) {
+    std::snprintf(byte, sizeof byte, "%02X", b.frame.data[i]);
+    data += byte;
+  }
+  Json j{{"id", b.frame.id}, {"extended", b.frame.extended}, {"fd", b.frame.fd},
+         {"brs", b.frame.brs},    {"remote", b.frame.rtr},         {"len", b.frame.len},
+         {"data", data},          {"pattern", patterns[static_cast<int>(b.pattern)]}};
+  if (b.load > 0) j["load"] = b.load;
+  if (b.rate_hz > 0) j["rate_hz"] = b.rate_hz;
+  j["bitrate_bps"] = b.bitrate_bps;
+  if (b.data_bitrate_bps > 0) j["data_bitrate_bps"] = b.data_bitrate_bps;
+  return j;
+}
+
+// A rule in the schema of the plan files (docs/faults.md): what --check prints reads back.
+Json rule_json(const fault::Rule& r) {
+  Json j;
+  if (!r.name.empty()) j["name"] = r.name;
+  j["direction"] = directions_name(r.directions);
+  if (!r.babble) j["match"] = match_json(r.match);
+  j["start_s"] = r.start_s;
+  if (std::isfinite(r.end_s)) j["end_s"] = r.end_s;
+  if (r.stuck) {
+    j["stuck"] = {{"mode", r.stuck->mode == fault::Stuck::Mode::repeat ? "repeat" : "freeze"}};
+    if (r.stuck->mode == fault::Stuck::Mode::repeat) j["stuck"]["period_s"] = r.stuck->period_s;
+  }
+  if (r.drop) {
+    j["drop"] = {{"probability", r.drop->probability}};
+    if (r.drop->p_enter_burst > 0) {
+      j["drop"]["burst"] = {{"p_enter", r.drop->p_enter_burst},
+                            {"p_exit", r.drop->p_exit_burst},
+                            {"loss", r.drop->burst_loss}};
+    }
+  }
+  if (r.corrupt) {
+    j["corrupt"] = {{"probability", r.corrupt->probability},
+                    {"target", fault::to_string(r.corrupt->target)},
+                    {"bits", r.corrupt->bits}};
+    if (r.corrupt->target == fault::CorruptTarget::payload) {
+      j["corrupt"]["bytes"] = {r.corrupt->first_byte, r.corrupt->last_byte};
+    }
+  }
+  if (r.delay) {
+    j["delay"] = {{"delay_s", r.delay->delay_s},
+                  {"jitter_s", r.delay->jitter_s},
+                  {"probability", r.delay->probability},
+                  {"keep_order", r.delay->keep_order}};
+  }
+  if (r.duplicate) {
+    j["duplicate"] = {{"probability", r.duplicate->probability},
+                      {"copies", r.duplicate->copies},
+                      {"gap_s", r.duplicate->gap_s}};
+  }
+  if (r.reorder) {
+    j["reorder"] = {{"probability", r.reorder->probability},
+                    {"distance", r.reorder->distance},
+                    {"max_hold_s", r.reorder->max_hold_s}};
+  }
+  if (r.babble) j["babble"] = babble_json(*r.babble);
+  return j;
+}
+
 }  // namespace
 
 fault::Rule read_fault_rule(YamlSource& source, const YAML::Node& node, const std::string& path) {
@@ -307,6 +399,12 @@ fault::FaultPlan parse_fault_plan(const std::string& yaml_text, const std::strin
   }
   plan.validate();  // the rules were checked one by one; this is the rest
   return plan;
+}
+
+nlohmann::ordered_json fault_plan_json(const fault::FaultPlan& plan) {
+  Json rules = Json::array();
+  for (const auto& r : plan.rules) rules.push_back(rule_json(r));
+  return Json{{"seed", plan.seed}, {"queue_frames", plan.queue_frames}, {"rules", rules}};
 }
 
 fault::FaultPlan load_fault_plan(const std::string& path, const std::string& section,

@@ -17,6 +17,7 @@
 // and throws ScenarioError.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -42,5 +43,9 @@ fault::FaultPlan parse_fault_plan(const std::string& yaml_text, const std::strin
 // The same from a file (at most 1 MiB, a regular file).
 fault::FaultPlan load_fault_plan(const std::string& path, const std::string& section = "",
                                  const std::vector<std::string>& extra_rules = {});
+
+// The plan in the same schema, as JSON (which is YAML): what `hil-fault --check` prints and its
+// summary records. parse_fault_plan() reads it back to the same plan.
+nlohmann::ordered_json fault_plan_json(const fault::FaultPlan& plan);
 
 }  // namespace adrc::sim

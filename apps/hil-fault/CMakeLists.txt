@@ -6,7 +6,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 
 add_library(hil_fault_app STATIC bus_forwarder.cpp summary.cpp)
 target_include_directories(hil_fault_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hil_fault_app PUBLIC fault can rt nlohmann_json::nlohmann_json)
+target_link_libraries(hil_fault_app PUBLIC fault sim can rt nlohmann_json::nlohmann_json)
 adrc_target_defaults(hil_fault_app)
 
 add_executable(hil-fault main.cpp)

@@ -21,6 +21,16 @@ namespace {
 
 constexpr int kBatch = 64;                         // frames per socket and wake-up
 constexpr std::int64_t kMaxWaitNs = 500'000'000;  // the loop wakes at least this often
+// The realtime clock's offset is read again this often, not at every wake-up: one system call
+// less per frame (in the sandbox a system call costs tens of microseconds); a slewing clock
+// moves far less than a microsecond in that time.
+constexpr std::int64_t kOffsetRefreshNs = 200'000'000;
+
+std::int64_t realtime_offset_now() noexcept {
+  timespec real{};
+  ::clock_gettime(CLOCK_REALTIME, &real);
+  return rt::to_ns(real) - rt::monotonic_now_ns();
+}
 
 can::Socket open_socket(const std::string& iface, bool fd, int rcvbuf_bytes) {
   can::Options o;
@@ -177,6 +187,8 @@ RunResult BusForwarder::run(fault::Injector& injector, int signal_fd) noexcept {
                    {plant_.native_handle(), POLLIN, 0},
                    {signal_fd, POLLIN, 0}};
   std::int64_t now_ns = begin_ns;
+  std::int64_t realtime_offset_ns = realtime_offset_now();
+  std::int64_t next_offset_ns = begin_ns + kOffsetRefreshNs;
   for (;;) {
     ++result.iterations;
     std::int64_t wake_ns = std::min({end_ns, next_progress_ns, now_ns + kMaxWaitNs});
@@ -192,10 +204,11 @@ RunResult BusForwarder::run(fault::Injector& injector, int signal_fd) noexcept {
                     std::strerror(errno));
       break;
     }
-    timespec real{};
-    ::clock_gettime(CLOCK_REALTIME, &real);
     now_ns = rt::monotonic_now_ns();
-    const std::int64_t realtime_offset_ns = rt::to_ns(real) - now_ns;
+    if (now_ns >= next_offset_ns) {  // CLOCK_REALTIME - CLOCK_MONOTONIC, for the kernel stamps
+      realtime_offset_ns = realtime_offset_now();
+      next_offset_ns = now_ns + kOffsetRefreshNs;
+    }
     if (ready > 0 && (fds[2].revents & POLLIN) != 0) {
       signalfd_siginfo info{};
       if (::read(signal_fd, &info, sizeof info) == static_cast<ssize_t>(sizeof info)) {

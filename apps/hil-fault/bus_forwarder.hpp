@@ -3,11 +3,11 @@
 // fault core (fault::Injector) and sends what it hands back when it is due.
 //
 // A frame's arrival time is its kernel receive stamp (SO_TIMESTAMPNS, CLOCK_REALTIME, moved onto
-// CLOCK_MONOTONIC with the offset read at each wake-up), so a delay counts from when the frame
+// CLOCK_MONOTONIC with their offset, read every 0.2 s), so a delay counts from when the frame
 // reached the bus, whatever the scheduler did to this process.
 //
 // Lifecycle: open() (not RT-safe: sockets, buffers, throws can::SocketError /
-// std::invalid_argument); run() is the loop: per wake-up two clock reads, non-blocking receives
+// std::invalid_argument); run() is the loop: per wake-up one clock read, non-blocking receives
 // and sends, no allocation, no lock, no logging except the optional progress line written with
 // write(2) from a stack buffer. It returns when a signal arrives on the signalfd, the duration is
 // over, or a socket fails (ENETDOWN: the interface went down), and says which.

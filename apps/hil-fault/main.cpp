@@ -235,7 +235,7 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   if (o.check) {
-    hf::write_json_file("-", hf::plan_json(plan));
+    hf::write_json_file("-", adrc::sim::fault_plan_json(plan));
     return 0;
   }
   try {

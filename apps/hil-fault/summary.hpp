@@ -23,9 +23,6 @@ struct RunInfo {
   std::size_t loop_allocations = 0;  // heap allocations counted in the forwarding loop
 };
 
-// The plan alone (for --check): seed, queue, rules with their faults and parameters.
-Json plan_json(const fault::FaultPlan& plan);
-
 // status "ok" unless the run ended with an error ("error": what).
 Json summary_json(const ForwarderConfig& config, const RunInfo& info, const RunResult& result,
                   const fault::Injector& injector);
