@@ -210,7 +210,10 @@ adrc_msg_RejectReason to_wire(RejectReason reason) noexcept {
 bool same_request(const adrc_msg_AttitudeReference& a,
                   const adrc_msg_AttitudeReference& b) noexcept {
   auto eq = [](const double* x, const double* y, int n) { return std::equal(x, x + n, y); };
-  return a.vehicle_id == b.vehicle_id && a.mode == b.mode && eq(a.q_WD_target, b.q_WD_target, 4) &&
+  // The modes as raw bytes: a sample off the wire may hold any value, and loading one outside
+  // the enum's range is undefined behaviour (found by fuzz_reference_gate under UBSan).
+  return a.vehicle_id == b.vehicle_id && std::memcmp(&a.mode, &b.mode, sizeof a.mode) == 0 &&
+         eq(a.q_WD_target, b.q_WD_target, 4) &&
          a.slew_rate_rad_s == b.slew_rate_rad_s && a.slew_accel_rad_s2 == b.slew_accel_rad_s2 &&
          eq(a.amplitude_rad_s, b.amplitude_rad_s, 3) && eq(a.omega_rad_s, b.omega_rad_s, 3) &&
          eq(a.phase_rad, b.phase_rad, 3) && eq(a.offset_rad_s, b.offset_rad_s, 3);

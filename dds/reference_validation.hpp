@@ -71,7 +71,8 @@ adrc_msg_RejectReason to_wire(RejectReason reason) noexcept;
 
 // True when a and b ask for the same thing: equal vehicle, mode and every parameter; seq,
 // stamp_ns and sender are ignored. A controller restarts a profile's time only when the
-// request changes, so a sender may repeat a reference (hil-reference --rate) safely. RT-safe.
+// request changes, so a sender may repeat a reference (hil-reference --rate) safely. Safe on
+// any sample (the mode is compared as bytes, whatever value it holds). RT-safe.
 bool same_request(const adrc_msg_AttitudeReference& a,
                   const adrc_msg_AttitudeReference& b) noexcept;
 

@@ -59,7 +59,7 @@ function(adrc_fuzz_target name)
   file(MAKE_DIRECTORY ${_regression}/${name})
   if(ADRC_BUILD_FUZZERS)
     add_executable(fuzz_${name} fuzz_${name}.cpp ${ARG_SOURCES})
-    target_include_directories(fuzz_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer-no-link)
     target_link_libraries(fuzz_${name} PRIVATE ${ARG_FUZZ_LIBS})
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
@@ -117,7 +117,7 @@ foreach(_t ${ADRC_FUZZ_TARGETS})
   adrc_fuzz_target(${_t} FUZZ_LIBS can_protocol_fuzz REPLAY_LIBS can)
 endforeach()
 adrc_fuzz_target(scenario_loader FUZZ_LIBS config_fuzz REPLAY_LIBS sim
-                 MAX_LEN 8192 DICT ${CMAKE_CURRENT_SOURCE_DIR}/yaml.dict SMOKE_RUNS 3000)
+                 MAX_LEN 4096 DICT ${CMAKE_CURRENT_SOURCE_DIR}/yaml.dict SMOKE_RUNS 3000)
 adrc_fuzz_target(fault_plan FUZZ_LIBS config_fuzz REPLAY_LIBS sim
                  MAX_LEN 4096 DICT ${CMAKE_CURRENT_SOURCE_DIR}/yaml.dict SMOKE_RUNS 3000)
 # The gate's own source, instrumented, and the IDL types it reads (no DDS library code runs).

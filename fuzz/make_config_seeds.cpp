@@ -38,6 +38,18 @@ Bytes bytes(const std::string& s) {
   return {s.begin(), s.end()};
 }
 
+// Without its comment lines and blank lines: the fuzzer's time goes to what the reader reads.
+std::string without_comments(const std::string& text) {
+  std::istringstream in(text);
+  std::string out;
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t first = line.find_first_not_of(' ');
+    if (first == std::string::npos || line[first] == '#') continue;
+    out += line + "\n";
+  }
+  return out;
+}
+
 std::vector<fs::path> yaml_files(const fs::path& dir) {
   std::vector<fs::path> out;
   for (const auto& e : fs::directory_iterator(dir)) {
@@ -64,12 +76,14 @@ int main(int argc, char** argv) {
   const fs::path src = argv[2];
 
   std::vector<Bytes> scenarios;
-  for (const auto& p : yaml_files(src / "scenarios")) scenarios.push_back(bytes(read(p)));
-  const std::string paper = read(src / "scenarios" / "paper.yaml");
+  for (const auto& p : yaml_files(src / "scenarios")) {
+    scenarios.push_back(bytes(without_comments(read(p))));
+  }
+  const std::string paper = without_comments(read(src / "scenarios" / "paper.yaml"));
   scenarios.push_back(bytes("#set duration_s=0.5\n#set controller.eso={bandwidth_rad_s: [30, 30, "
                             "30]}\n#set disturbances[0].scale=2\n" + paper));
   std::string with_faults = paper + "\nfaults:\n";
-  std::istringstream plan(read(src / "scenarios" / "faults" / "every-fault.yaml"));
+  std::istringstream plan(without_comments(read(src / "scenarios" / "faults" / "every-fault.yaml")));
   for (std::string line; std::getline(plan, line);) with_faults += "  " + line + "\n";
   scenarios.push_back(bytes(with_faults));
   write(root / "scenario_loader", scenarios);
@@ -77,7 +91,7 @@ int main(int argc, char** argv) {
   std::vector<Bytes> plans;
   for (const auto& p : yaml_files(src / "scenarios" / "faults")) {
     const std::string text = read(p);
-    plans.push_back(bytes(text));
+    plans.push_back(bytes(without_comments(text)));
     plans.push_back(bytes(adrc::sim::fault_plan_json(adrc::sim::parse_fault_plan(text, p)).dump()));
   }
   plans.push_back(bytes("rules:\n  - {direction: to_plant, stuck: {mode: repeat, period_s: 1e-3}}\n"

@@ -351,6 +351,19 @@ TEST(SameRequest, IgnoresSeqStampAndSenderOnly) {
   EXPECT_FALSE(same_request(a, c));
 }
 
+TEST(SameRequest, IsSafeOnAnyModeBytes) {
+  // A sample off the wire may carry a mode outside the enum: comparing it must not load it as
+  // the enum (undefined behaviour; UBSan stops here without the fix). fuzz/regression/
+  // reference_gate keeps the fuzzer's two inputs that found it.
+  auto a = make_paper_reference(kVehicle);
+  auto b = a;
+  for (const std::uint32_t raw : {65536u, 1072533611u, 3u, 0xFFFFFFFFu}) {
+    std::memcpy(&b.mode, &raw, sizeof raw);
+    EXPECT_FALSE(same_request(a, b)) << raw;
+    EXPECT_TRUE(same_request(b, b)) << raw;
+  }
+}
+
 TEST(ReferenceBuilders, SenderIsTruncatedAndTerminated) {
   auto r = make_hold_reference(1);
   set_sender(r, std::string(100, 'x'));
