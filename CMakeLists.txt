@@ -2,7 +2,7 @@
 #
 # One library target per folder; the dependency graph is one-way:
 #   control  <- plant  <- sim
-#   control, plant     <- sim <- apps
+#   control, plant     <- sim <- verdict <- campaign <- apps
 #   can, rt, dds       <- apps
 #   can <- fault       <- sim (its YAML reader), apps/hil-fault
 # Tests, benchmarks and fuzzers depend on everything; nothing depends on them.
@@ -26,6 +26,7 @@ find_package(Threads REQUIRED)
 
 enable_testing()
 
+add_subdirectory(common)
 add_subdirectory(control)
 add_subdirectory(plant)
 add_subdirectory(can)
@@ -33,6 +34,8 @@ add_subdirectory(fault)
 add_subdirectory(rt)
 add_subdirectory(dds)
 add_subdirectory(sim)
+add_subdirectory(verdict)
+add_subdirectory(campaign)
 add_subdirectory(hil)
 add_subdirectory(apps)
 add_subdirectory(tests)

@@ -37,13 +37,11 @@ class Checker {
                                                      : prefix_;
   }
   [[noreturn]] void fail(const std::string& field, const std::string& problem) const {
-    const std::string p = path(field);
-    throw PlanError(p, p.empty() ? problem : p + ": " + problem);
+    throw PlanError(path(field), problem);
   }
   [[noreturn]] void out_of_range(const std::string& field, double value,
                                  const std::string& allowed) const {
-    throw PlanError(path(field), path(field) + " = " + number_text(value) +
-                                     " is not allowed (allowed: " + allowed + ")");
+    throw PlanError(path(field), "is not allowed", number_text(value), allowed);
   }
   // lo <= v <= hi (lo_open: lo < v), finite unless hi is infinite.
   void range(const std::string& field, double v, double lo, double hi, bool lo_open,
@@ -253,8 +251,23 @@ double Babble::frames_per_second() const noexcept {
   return seconds > 0.0 ? load / seconds : 0.0;
 }
 
-PlanError::PlanError(std::string field, const std::string& what)
-    : std::invalid_argument(what), field_(std::move(field)) {}
+namespace {
+std::string plan_error_text(const std::string& field, const std::string& problem,
+                            const std::string& value, const std::string& allowed) {
+  if (!value.empty()) {
+    return field + " = " + value + " " + problem + " (allowed: " + allowed + ")";
+  }
+  return field.empty() ? problem : field + ": " + problem;
+}
+}  // namespace
+
+PlanError::PlanError(std::string field, std::string problem, std::string value,
+                     std::string allowed)
+    : std::invalid_argument(plan_error_text(field, problem, value, allowed)),
+      field_(std::move(field)),
+      problem_(std::move(problem)),
+      value_(std::move(value)),
+      allowed_(std::move(allowed)) {}
 
 void validate_rule(const Rule& rule, const std::string& path) {
   check_rule(Checker(path.empty() ? path : path + "."), rule);

@@ -175,14 +175,20 @@ void validate_rule(const Rule& rule, const std::string& path);
 
 // A plan field out of range. field() is its path in the plan ("rules[2].drop.probability"), so
 // that a file reader can point at its line; what() is "<field> = <value> is not allowed (allowed:
-// <range>)" or "<field>: <problem>".
+// <range>)" or "<field>: <problem>". value(), allowed() and problem() are its parts, for a reader
+// that re-frames it as a configuration error (sim/fault_plan_yaml: adrc::ConfigError with file and
+// line): value and allowed are empty for a problem that is not about a number.
 class PlanError : public std::invalid_argument {
  public:
-  PlanError(std::string field, const std::string& what);
+  PlanError(std::string field, std::string problem, std::string value = "",
+            std::string allowed = "");
   const std::string& field() const noexcept { return field_; }
+  const std::string& problem() const noexcept { return problem_; }
+  const std::string& value() const noexcept { return value_; }
+  const std::string& allowed() const noexcept { return allowed_; }
 
  private:
-  std::string field_;
+  std::string field_, problem_, value_, allowed_;
 };
 
 }  // namespace adrc::fault

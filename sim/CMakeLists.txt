@@ -4,6 +4,7 @@
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 set(_adrc_sim_sources
+  ${CMAKE_CURRENT_SOURCE_DIR}/criteria.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/fault_plan_yaml.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/log_row.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/metrics.cpp

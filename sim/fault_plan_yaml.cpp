@@ -108,7 +108,7 @@ fault::Drop read_drop(MapReader m) {
   }
   m.finish();  // an unknown key (a typo) first, then what is missing
   if (!m.has("probability") && !burst) {
-    m.source().fail_at_path(m.path(), m.path() + ": give probability, burst or both");
+    m.source().fail_at_path({"", m.path(), -1, "", "", "", "give probability, burst or both"});
   }
   return d;
 }
@@ -230,9 +230,9 @@ fault::Babble read_babble(MapReader m) {
   }
   read_hex_bytes(m, "data", f, len.has_value());
   if (f.fd && can::fd_round_up_len(f.len) != f.len) {
-    m.source().fail_at_path(m.path_of("data"), m.path_of("data") +
-                                                   ": an FD frame of " + std::to_string(f.len) +
-                                                   " bytes: give len (12, 16, 20, 24, 32, 48, 64)");
+    m.source().fail_at_path({"", m.path_of("data"), -1, "", "", "",
+                             "an FD frame of " + std::to_string(f.len) +
+                                 " bytes: give len (12, 16, 20, 24, 32, 48, 64)"});
   }
   m.get_enum("pattern", b.pattern,
              {{"fixed", fault::Babble::Pattern::fixed},
@@ -360,7 +360,10 @@ fault::Rule read_fault_rule(YamlSource& source, const YAML::Node& node, const st
   try {
     fault::validate_rule(r, path);
   } catch (const fault::PlanError& e) {
-    source.fail_at_path(e.field(), e.what());
+    // The plan's own wording kept ("= 2 is not allowed (allowed: [0, 1])", as docs/faults.md).
+    source.fail_at_path({"", e.field(), -1, e.value(), "", "",
+                         e.value().empty() ? e.problem()
+                                           : e.problem() + " (allowed: " + e.allowed() + ")"});
   }
   return r;
 }
@@ -388,7 +391,7 @@ fault::FaultPlan parse_fault_plan(const std::string& yaml_text, const std::strin
     plan = read_fault_plan(MapReader(src, root, ""));
   } else {
     if (!root.IsMap() || !root[section].IsDefined() || root[section].IsNull()) {
-      throw ScenarioError(source_name + ": no '" + section + "' section (a map of the fault plan)");
+      throw ScenarioError(source_name, "no '" + section + "' section (a map of the fault plan)");
     }
     plan = read_fault_plan(MapReader(src, root[section], section));
   }

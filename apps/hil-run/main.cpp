@@ -1,12 +1,13 @@
 // hil-run SCENARIO [--can IFACE] [--mode realtime|lockstep] [--out DIR] [...]: the launcher. Starts
 // hil-plant and hil-controller on one bus for a scenario, waits for the end, stops both cleanly and
-// gathers both logs, summaries and the run's metrics in DIR (hil/launcher.hpp, docs/hil.md).
-// scripts/hil is the same with the build tree found for you.
+// gathers both logs, summaries and the run's metrics in DIR (hil/process/launcher.hpp,
+// docs/hil.md). scripts/hil is the same with the build tree found for you.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
 
-#include "hil/launcher.hpp"
+#include "hil/process/launcher.hpp"
+#include "hil/process/options.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -19,17 +20,22 @@ int main(int argc, char** argv) {
       "hil-run"};
   adrc::hil::LaunchConfig c;
   c.plant_exe = HIL_PLANT_EXE;
+  c.fault_exe = HIL_FAULT_EXE;
   c.controller_exe = HIL_CONTROLLER_EXE;
   c.out_dir = "hil-run";
   app.add_option("SCENARIO", c.scenario, "scenario file (YAML), e.g. scenarios/paper.yaml")
       ->required();
-  app.add_option("--can", c.iface, "CAN interface")->capture_default_str();
-  app.add_option("--mode", c.mode, "realtime (wall clock) or lockstep (sample by sample)")
-      ->check(CLI::IsMember({"realtime", "lockstep"}))
+  app.add_option("--can", c.iface, "CAN interface (the controller's when the scenario has faults)")
       ->capture_default_str();
+  app.add_option("--plant-can", c.plant_iface,
+                 "the plant's CAN interface, for a scenario with faults: hil-fault forwards "
+                 "between --can and it with the scenario's faults (docs/faults.md)");
+  app.add_option("--fault-exe", c.fault_exe, "the hil-fault program")->capture_default_str();
+  app.add_option("--fault-arg", c.fault_args, "an extra argument for hil-fault (repeatable)")
+      ->allow_extra_args(false);
+  adrc::hil::add_mode_option(app, c.mode, "realtime (wall clock) or lockstep (sample by sample)");
   app.add_option("--out,-o", c.out_dir, "run folder (created)")->capture_default_str();
-  app.add_option("--actuation", c.actuation, "override the scenario's actuation")
-      ->check(CLI::IsMember({"esc", "torque"}));
+  adrc::hil::add_actuation_option(app, c.actuation);
   app.add_flag("--fd", c.fd, "CAN FD bench frames (the interface must be FD capable)");
   app.add_option("--set", c.overrides, "override a scenario value, PATH=VALUE (repeatable)");
   app.add_option("--plant-arg", c.plant_args, "an extra argument for hil-plant (repeatable)")
@@ -48,12 +54,17 @@ int main(int argc, char** argv) {
   app.add_option("-d,--domain", c.dds_domain, "DDS domain id for both programs")
       ->check(CLI::Range(0, 230));
   app.add_option("--topic-prefix", c.dds_topic_prefix, "DDS topic prefix for both programs");
+  app.add_option("--dds-security", c.dds_security,
+                 "DDS Security on: both programs use the credentials in DIR (scripts/dds-security "
+                 "init), roles controller and plant")
+      ->type_name("DIR");
   app.add_option("--vehicle-id", c.vehicle_id, "DDS vehicle id for both programs")
       ->check(CLI::Range(0, 65535));
   app.add_option("--telemetry-decimation", c.telemetry_decimation,
                  "both programs publish every N-th cycle over DDS")
       ->check(CLI::Range(1, 1000000));
   app.add_flag("--quiet,-q", c.quiet, "print only errors");
-  CLI11_PARSE(app, argc, argv);
-  return adrc::hil::launch(c, stdout, stderr);
+  return adrc::hil::program_main(
+      app, argc, argv, "hil-run", [] {},
+      [&c] { return static_cast<adrc::hil::ExitStatus>(adrc::hil::launch(c, stdout, stderr)); });
 }

@@ -15,6 +15,7 @@
 #include "dds/stop_signal.hpp"
 #include "dds/stream_stats.hpp"
 #include "dds/truth_join.hpp"
+#include "rt/clock.hpp"
 #include "subscription.hpp"
 
 namespace adrc::tools {
@@ -99,17 +100,18 @@ class CsvWriter {
 }  // namespace
 
 int run_record(const RecordOptions& o) {
-  const dds::BusConfig config = o.common.bus.resolve();
+  const TopicSelection topics{.telemetry = true, .truth = true};
+  const dds::BusConfig config = o.common.bus.resolve(topic_use(topics));
   dds::JoinOptions join;
   join.tolerance_ns = static_cast<std::int64_t>(o.join_tolerance_ms * 1e6);
   join.hold_ns = static_cast<std::int64_t>(o.hold_ms * 1e6);
-  Subscription sub(config, {.telemetry = true, .truth = true}, vehicle_filter(o.common));
+  Subscription sub(config, topics, vehicle_filter(o.common));
   CsvWriter csv(o.file);
   RecordSink sink(join);
   std::fprintf(stderr, "hil-telemetry record: %s -> %s (%s)\n", sub.topic_list().c_str(),
                o.file.c_str(), dds::describe_bus(config).c_str());
 
-  const std::int64_t start_ns = dds::monotonic_ns();
+  const std::int64_t start_ns = rt::monotonic_now_ns();
   const auto timeout_ns = static_cast<std::int64_t>(o.common.timeout_s * 1e9);
   const auto duration_ns = static_cast<std::int64_t>(o.common.duration_s * 1e9);
   const auto idle_ns = static_cast<std::int64_t>(o.idle_stop_s * 1e9);
@@ -122,7 +124,7 @@ int run_record(const RecordOptions& o) {
   for (;;) {
     if (dds::stop_requested()) break;
     sub.poll(kPollTimeout, sink);
-    const std::int64_t now = dds::monotonic_ns();
+    const std::int64_t now = rt::monotonic_now_ns();
     sink.joiner.drain(now, emit);
     if (now - last_flush_ns >= kFlushPeriod_ns) {
       csv.flush();

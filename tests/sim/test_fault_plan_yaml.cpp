@@ -7,6 +7,7 @@
 #include <string>
 
 #include "sim/fault_plan_yaml.hpp"
+#include "sim/scenario.hpp"
 #include "sim_test_support.hpp"
 
 namespace adrc::sim {
@@ -113,6 +114,33 @@ TEST(FaultPlanYaml, AScenarioSectionReadsTheSameWithItsPathInMessages) {
             "f.yaml:4: faults.rules[0].drop.probability = 2 is not allowed (allowed: [0, 1])");
   EXPECT_EQ(error_of("name: x\n", "faults"),
             "f.yaml: no 'faults' section (a map of the fault plan)");
+}
+
+TEST(FaultPlanYaml, TheScenarioLoaderReadsAndChecksTheFaultsSection) {
+  const ScenarioConfig s = parse_scenario(
+      "name: x\nduration_s: 2\nfaults:\n  seed: 3\n  rules:\n"
+      "    - {direction: to_controller, match: {id: 0x080, mask: 0x7F0}, start_s: 1, end_s: 1.5,"
+      " drop: {probability: 1}}\n",
+      "s.yaml");
+  ASSERT_TRUE(s.faults.has_value());
+  EXPECT_EQ(s.faults->seed, 3u);
+  ASSERT_EQ(s.faults->rules.size(), 1u);
+  EXPECT_EQ(s.faults->rules[0].end_s, 1.5);
+  EXPECT_FALSE(parse_scenario("name: x\nduration_s: 2\n", "s.yaml").faults.has_value());
+  try {
+    parse_scenario("name: x\nduration_s: 2\nfaults:\n  rules:\n    - drop: {probability: 2}\n",
+                   "s.yaml");
+    ADD_FAILURE() << "accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_STREQ(e.what(),
+                 "s.yaml:5: faults.rules[0].drop.probability = 2 is not allowed (allowed: [0, 1])");
+  }
+  // The shipped scenario with faults, and its effective YAML (what a run folder keeps, and what
+  // hil-fault reads there) reads back to the same plan.
+  const ScenarioConfig b = load_scenario(test::scenario_file("paper-imu-blackout"));
+  ASSERT_TRUE(b.faults.has_value());
+  EXPECT_EQ(fault_plan_json(parse_fault_plan(b.effective_yaml, "scenario.yaml", "faults")),
+            fault_plan_json(*b.faults));
 }
 
 TEST(FaultPlanYaml, CommandLineRulesFollowTheFilesRules) {

@@ -16,3 +16,11 @@ target_compile_definitions(test_hil_run_usage PRIVATE HIL_RUN_EXE="$<TARGET_FILE
 add_dependencies(test_hil_run_usage hil-run hil-plant hil-controller)
 adrc_target_defaults(test_hil_run_usage)
 adrc_gtest(test_hil_run_usage LABELS process)
+
+# hil-run with a scenario's bus faults: hil-fault between two vcan buses (ADRC_CAN_IFACES).
+add_executable(test_hil_run_faults test_hil_run_faults.cpp)
+target_link_libraries(test_hil_run_faults PRIVATE adrc_hil_process_support GTest::gtest_main)
+target_compile_definitions(test_hil_run_faults PRIVATE HIL_RUN_EXE="$<TARGET_FILE:hil-run>")
+add_dependencies(test_hil_run_faults hil-run hil-plant hil-controller hil-fault)
+adrc_target_defaults(test_hil_run_faults)
+adrc_gtest(test_hil_run_faults LABELS vcan process PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
