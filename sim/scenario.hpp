@@ -16,7 +16,10 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "control/attitude_controller.hpp"
+#include "fault/plan.hpp"
 #include "plant/plant_config.hpp"
 #include "sim/criteria.hpp"
 #include "sim/yaml_reader.hpp"
@@ -43,6 +46,10 @@ struct ScenarioConfig {
   plant::PlantConfig plant;
   // Its pass/fail criteria (`expect:`, sim/criteria.hpp), in file order.
   std::vector<Criterion> expect;
+  // Its bus faults (`faults:`, a fault plan: docs/faults.md), validated; nullopt without the
+  // section. hil-sim has no bus and ignores them; hil-run puts hil-fault between the controller's
+  // bus and the plant's to apply them (windows from the first frame on the controller's bus).
+  std::optional<fault::FaultPlan> faults;
   // The scenario as YAML after --set overrides (what a run directory keeps next to its log).
   std::string effective_yaml;
 

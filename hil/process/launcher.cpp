@@ -18,6 +18,7 @@
 #include "hil/log/run_join.hpp"
 #include "hil/loop/can_bus.hpp"
 #include "hil/process/child_process.hpp"
+#include "hil/process/fault_stage.hpp"
 #include "hil/process/options.hpp"
 #include "hil/process/program.hpp"
 #include "hil/process/scenario_nodes.hpp"
@@ -287,6 +288,9 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
     scenario =
         sim::load_scenario(c.scenario, scenario_overrides(c.overrides, c.actuation, c.escs));
     check_escs_mode(scenario, c.mode, "hil-run");
+    if (const std::string why = check_fault_stage(c, scenario); !why.empty()) {
+      throw std::invalid_argument(why);
+    }
     prepare_run_dir(c);
     std::ofstream(c.out_dir + "/scenario.yaml", std::ios::trunc) << scenario.effective_yaml;
   } catch (const std::invalid_argument& e) {  // ScenarioError, ConfigError
@@ -317,14 +321,18 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
   if (c.escs) plant_args.insert(plant_args.begin(), {"--escs", escs_name(*c.escs)});
   const std::string plant_log = c.out_dir + "/plant.log";
   const std::string controller_log = c.out_dir + "/controller.log";
+  std::optional<ChildProcess> injector;  // the scenario's bus faults (fault_stage.hpp)
   std::optional<ChildProcess> plant;
   std::optional<ChildProcess> controller;
   try {
-    plant.emplace(concat({c.plant_exe}, args, plant_args), plant_log);
+    start_fault_stage(c, scenario, injector);
+    plant.emplace(concat({c.plant_exe}, with_can(args, plant_iface_of(c, scenario)), plant_args),
+                  plant_log);
     controller.emplace(concat({c.controller_exe}, args, c.controller_args), controller_log);
   } catch (const std::exception& e) {
     std::fprintf(err, "hil-run: error: %s\n", e.what());
     if (plant) stop(*plant, std::chrono::seconds(2));
+    if (injector) stop(*injector, std::chrono::seconds(2));
     try {
       write_error_files(c, scenario, end, std::string("cannot start: ") + e.what());
     } catch (const std::exception&) {
@@ -339,6 +347,10 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
                  scenario.plant.actuation.escs == plant::EscSource::external ? " (external ESCs)"
                                                                              : "",
                  c.fd ? ", CAN FD" : "", plant->pid(), controller->pid());
+    if (injector) {
+      std::fprintf(out, "hil-run: faults: hil-fault pid %d between %s (controller) and %s (plant)\n",
+                   injector->pid(), c.iface.c_str(), c.plant_iface.c_str());
+    }
     std::fflush(out);
   }
   const bool show_progress = c.progress && !c.quiet && ::isatty(::fileno(out)) == 1;
@@ -347,7 +359,12 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   double next_progress_s = 1.0;
+  bool injector_died = false;
   for (;;) {
+    if (injector && injector->wait_for(std::chrono::milliseconds(0))) {
+      injector_died = true;
+      break;
+    }
     if (plant->wait_for(std::chrono::milliseconds(0))) break;
     if (controller->wait_for(std::chrono::milliseconds(0))) {
       end.controller_died = true;
@@ -371,6 +388,7 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
   // The controller goes last (its SIGTERM handling zeroes and disarms on the bus).
   end.plant_code = stop(*plant, std::chrono::seconds(10));
   end.controller_code = stop(*controller, std::chrono::seconds(10));
+  const int fault_code = injector ? stop_fault_stage(*injector, c, err) : 0;
   int status = 0;
   if (end.interrupted) {
     std::fprintf(err, "hil-run: %s: both processes stopped; logs in %s\n",
@@ -382,6 +400,11 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
                  end.timeout_s);
     status = 1;
   }
+  if (injector_died) {
+    std::fprintf(err, "hil-run: hil-fault ended before the plant\n");
+    status = 1;
+  }
+  if (fault_code != 0) status = 1;
   if (end.controller_died) {
     std::fprintf(err, "hil-run: the controller ended before the plant\n");
     status = 1;
@@ -418,6 +441,7 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
     extra["fd"] = c.fd;
     extra["plant_exit"] = end.plant_code;
     extra["controller_exit"] = end.controller_code;
+    if (injector) extra["faults"] = fault_stage_json(c, fault_code);
     // The plant's last step (+ one period): the failsafe the controller trips after it, when
     // the IMU stops, is not one of the run (verdict::bus_facts).
     if (const auto tick =

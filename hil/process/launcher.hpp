@@ -33,6 +33,11 @@ struct LaunchConfig {
   std::string scenario;                // file
   std::vector<std::string> overrides;  // --set PATH=VALUE
   std::string iface = "vcan0";
+  // The plant's interface when the scenario has faults: hil-fault goes between iface (the
+  // controller's) and it (hil/process/fault_stage.hpp). "" without faults.
+  std::string plant_iface;
+  std::string fault_exe;
+  std::vector<std::string> fault_args;  // passed on to hil-fault as they are
   RunMode mode = RunMode::realtime;
   std::string out_dir;
   std::optional<control::ActuationKind> actuation;  // nullopt: the scenario's

@@ -28,3 +28,11 @@ target_compile_definitions(test_hil_run_motor_observer PRIVATE HIL_RUN_EXE="$<TA
 add_dependencies(test_hil_run_motor_observer hil-run hil-plant hil-controller hil-sim)
 adrc_target_defaults(test_hil_run_motor_observer)
 adrc_gtest(test_hil_run_motor_observer LABELS vcan process PROPERTIES RUN_SERIAL TRUE TIMEOUT 1200)
+
+# hil-run with a scenario's bus faults: hil-fault between two vcan buses (ADRC_CAN_IFACES).
+add_executable(test_hil_run_faults test_hil_run_faults.cpp)
+target_link_libraries(test_hil_run_faults PRIVATE adrc_hil_process_support GTest::gtest_main)
+target_compile_definitions(test_hil_run_faults PRIVATE HIL_RUN_EXE="$<TARGET_FILE:hil-run>")
+add_dependencies(test_hil_run_faults hil-run hil-plant hil-controller hil-fault)
+adrc_target_defaults(test_hil_run_faults)
+adrc_gtest(test_hil_run_faults LABELS vcan process PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
