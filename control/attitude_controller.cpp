@@ -147,6 +147,70 @@ void AttitudeController::fill_reference(ControllerOutput& out) const noexcept {
   out.dw_d_D = r.dw_d_D;
 }
 
+StepStatus AttitudeController::catch_up(std::uint64_t step_index) noexcept {
+  // The ESO and the reference move on to now; u and w_e were held (ZOH) since the last step.
+  const std::uint64_t gap = step_index - last_index_;
+  const std::uint64_t n = std::min<std::uint64_t>(gap, params_.max_catch_up_periods);
+  if (motors_) {
+    for (std::uint64_t i = 0; i < n; ++i) {
+      eso_.update(last_w_e_B_, motors_->period_torque());
+      motors_->advance();
+    }
+    apply_measured_speeds();
+  } else {
+    for (std::uint64_t i = 0; i < n; ++i) eso_.update(last_w_e_B_, last_.torque_applied_B_Nm);
+  }
+  reference_.advance(n);
+  last_index_ = step_index;
+  if (n == gap) return StepStatus::ok;
+  ++counters_.clamped_gaps;
+  return StepStatus::gap_clamped;
+}
+
+ControllerOutput AttitudeController::hold(std::uint64_t step_index) noexcept {
+  ++counters_.rejected_measurements;
+  ControllerOutput out = last_;  // commands held; the ESO keeps the last w_e (ZOH)
+  out.step_index = step_index;
+  out.status = StepStatus::measurement_rejected;
+  fill_reference(out);
+  if (motors_ && started_) {
+    out.motor_speed_est_rad_s = motors_->speed_rad_s();
+    out.motor_speed_gain = motors_->speed_gain();
+    out.torque_delivered_B_Nm = motors_->torque_B_Nm();
+  }
+  if (started_) last_ = out;
+  return out;
+}
+
+void AttitudeController::actuate(ControllerOutput& out, bool starting) noexcept {
+  if (params_.actuation != ActuationKind::esc) {
+    out.torque_applied_B_Nm = out.torque_cmd_B_Nm;
+    out.torque_delivered_B_Nm = out.torque_applied_B_Nm;
+    out.thrust_applied_N = thrust_N_;
+    return;
+  }
+  const MixerOutput m = motors_ ? mixer_.mix(out.torque_cmd_B_Nm, thrust_N_, motors_->speed_gain())
+                                : mixer_.mix(out.torque_cmd_B_Nm, thrust_N_);
+  out.torque_applied_B_Nm = m.torque_achieved_B_Nm;
+  out.thrust_applied_N = m.thrust_achieved_N;
+  out.motor_thrust_N = m.motor_thrust_N;
+  out.motor_u = m.motor_u;
+  out.esc_raw = m.esc_raw;
+  out.saturation = m.saturation;
+  if (m.saturation.any()) ++counters_.mixer_saturated_steps;
+  out.torque_delivered_B_Nm = out.torque_applied_B_Nm;
+  if (!motors_) return;
+  if (starting) {
+    motors_->start(m.esc_raw);  // at the steady state of the first command
+    apply_measured_speeds();
+  } else {
+    motors_->set_command(m.esc_raw);
+  }
+  out.motor_speed_est_rad_s = motors_->speed_rad_s();
+  out.motor_speed_gain = motors_->speed_gain();
+  out.torque_delivered_B_Nm = motors_->torque_B_Nm();
+}
+
 ControllerOutput AttitudeController::step(std::uint64_t step_index, const Quat& q_WB_measured,
                                           const Vec3& w_WB_B) noexcept {
   StepStatus status = StepStatus::ok;
@@ -157,41 +221,12 @@ ControllerOutput AttitudeController::step(std::uint64_t step_index, const Quat& 
       out.status = StepStatus::step_index_not_increasing;
       return out;
     }
-    // The ESO and the reference move on to now; u and w_e were held (ZOH) since the last step.
-    const std::uint64_t gap = step_index - last_index_;
-    const std::uint64_t n = std::min<std::uint64_t>(gap, params_.max_catch_up_periods);
-    if (motors_) {
-      for (std::uint64_t i = 0; i < n; ++i) {
-        eso_.update(last_w_e_B_, motors_->period_torque());
-        motors_->advance();
-      }
-      apply_measured_speeds();
-    } else {
-      for (std::uint64_t i = 0; i < n; ++i) eso_.update(last_w_e_B_, last_.torque_applied_B_Nm);
-    }
-    reference_.advance(n);
-    last_index_ = step_index;
-    if (n < gap) {
-      ++counters_.clamped_gaps;
-      status = StepStatus::gap_clamped;
-    }
+    status = catch_up(step_index);
   }
-
   const double norm = q_WB_measured.norm();
   if (!q_WB_measured.allFinite() || !w_WB_B.allFinite() ||
       !(std::abs(norm - 1.0) <= kQuatNormTolerance)) {
-    ++counters_.rejected_measurements;
-    ControllerOutput out = last_;  // commands held; the ESO keeps the last w_e (ZOH)
-    out.step_index = step_index;
-    out.status = StepStatus::measurement_rejected;
-    fill_reference(out);
-    if (motors_ && started_) {
-      out.motor_speed_est_rad_s = motors_->speed_rad_s();
-      out.motor_speed_gain = motors_->speed_gain();
-      out.torque_delivered_B_Nm = motors_->torque_B_Nm();
-    }
-    if (started_) last_ = out;
-    return out;
+    return hold(step_index);
   }
   const Quat q_WB = q_WB_measured / norm;
 
@@ -199,7 +234,7 @@ ControllerOutput AttitudeController::step(std::uint64_t step_index, const Quat& 
   out.step_index = step_index;
   out.status = status;
   fill_reference(out);
-  const AttitudeError e = attitude_error(out.q_WD, out.w_d_D, q_WB, w_WB_B);
+  const AttitudeError e = attitude_error(out.q_WD, out.w_d_D, q_WB, w_WB_B);  // eqs (3), (5)
   const bool starting = !started_;
   if (starting) {
     started_ = true;
@@ -209,7 +244,7 @@ ControllerOutput AttitudeController::step(std::uint64_t step_index, const Quat& 
   out.q_DB = e.q_DB;
   out.w_r_B = e.w_r_B;
   out.w_e_B = e.w_e_B;
-  out.w_e_hat_B = eso_.w_e_hat_B();
+  out.w_e_hat_B = eso_.w_e_hat_B();  // eq (8)
   out.xi_hat_Nm = eso_.xi_hat_Nm();
   out.eta2_rad_s3 = eso_.eta2_rad_s3();
   out.feedforward_B_Nm = out.xi_hat_Nm;
@@ -219,36 +254,10 @@ ControllerOutput AttitudeController::step(std::uint64_t step_index, const Quat& 
     const Vec3 d_eta1 = out.eta2_rad_s3 + l1_.cwiseProduct(e.w_e_B - out.w_e_hat_B);
     out.feedforward_B_Nm += lead_s_.cwiseProduct(d_eta1);
   }
+  // The bounded nested-saturation law, eq (10), within the bounds of eq (11).
   out.torque_cmd_B_Nm = law_.torque_B_Nm(out.feedforward_B_Nm, e.w_e_B, quat_vec(e.q_DB));
   out.thrust_cmd_N = thrust_N_;
-
-  if (params_.actuation == ActuationKind::esc) {
-    const MixerOutput m = motors_ ? mixer_.mix(out.torque_cmd_B_Nm, thrust_N_, motors_->speed_gain())
-                                  : mixer_.mix(out.torque_cmd_B_Nm, thrust_N_);
-    out.torque_applied_B_Nm = m.torque_achieved_B_Nm;
-    out.thrust_applied_N = m.thrust_achieved_N;
-    out.motor_thrust_N = m.motor_thrust_N;
-    out.motor_u = m.motor_u;
-    out.esc_raw = m.esc_raw;
-    out.saturation = m.saturation;
-    if (m.saturation.any()) ++counters_.mixer_saturated_steps;
-    out.torque_delivered_B_Nm = out.torque_applied_B_Nm;
-    if (motors_) {
-      if (starting) {
-        motors_->start(m.esc_raw);  // at the steady state of the first command
-        apply_measured_speeds();
-      } else {
-        motors_->set_command(m.esc_raw);
-      }
-      out.motor_speed_est_rad_s = motors_->speed_rad_s();
-      out.motor_speed_gain = motors_->speed_gain();
-      out.torque_delivered_B_Nm = motors_->torque_B_Nm();
-    }
-  } else {
-    out.torque_applied_B_Nm = out.torque_cmd_B_Nm;
-    out.torque_delivered_B_Nm = out.torque_applied_B_Nm;
-    out.thrust_applied_N = thrust_N_;
-  }
+  actuate(out, starting);
 
   last_w_e_B_ = e.w_e_B;
   last_ = out;

@@ -152,6 +152,13 @@ class AttitudeController {
   const AttitudeControllerParams& params() const noexcept { return params_; }
 
  private:
+  // The ESO, the motor model and the reference moved on to step_index (> last_index_). RT-safe.
+  StepStatus catch_up(std::uint64_t step_index) noexcept;
+  // The output of a rejected measurement: the last commands held. RT-safe.
+  ControllerOutput hold(std::uint64_t step_index) noexcept;
+  // The torque command to what is applied: itself (torque), or through the mixer and the motor
+  // model (esc). RT-safe.
+  void actuate(ControllerOutput& out, bool starting) noexcept;
   void fill_reference(ControllerOutput& out) const noexcept;
   void apply_measured_speeds() noexcept;
 

@@ -12,6 +12,7 @@
 #include "control/param_checks.hpp"
 #include "plant/plant.hpp"
 #include "plant/random.hpp"
+#include "sim/fault_plan_yaml.hpp"
 
 namespace adrc::sim {
 
@@ -350,6 +351,7 @@ Parsed read_document(YamlSource& src, const YAML::Node& root) {
         read_disturbance(src, entries[i], "disturbances[" + std::to_string(i) + "]", s.seed, i));
   }
   s.expect = read_criteria(doc);
+  if (doc.has("faults")) s.faults = read_fault_plan(doc.map("faults"));
   doc.finish();
   return p;
 }

@@ -29,10 +29,18 @@ int main(int argc, char** argv) {
   // Installed, the two programs are next to hil-run; in a build tree, where CMake built them.
   c.plant_exe = adrc::sibling_program("hil-plant", HIL_PLANT_EXE);
   c.controller_exe = adrc::sibling_program("hil-controller", HIL_CONTROLLER_EXE);
+  c.fault_exe = adrc::sibling_program("hil-fault", HIL_FAULT_EXE);
   c.out_dir = "hil-run";
   app.add_option("SCENARIO", c.scenario, "scenario file (YAML), e.g. scenarios/paper.yaml")
       ->required();
-  app.add_option("--can", c.iface, "CAN interface")->capture_default_str();
+  app.add_option("--can", c.iface, "CAN interface (the controller's when the scenario has faults)")
+      ->capture_default_str();
+  app.add_option("--plant-can", c.plant_iface,
+                 "the plant's CAN interface, for a scenario with faults: hil-fault forwards "
+                 "between --can and it with the scenario's faults (docs/faults.md)");
+  app.add_option("--fault-exe", c.fault_exe, "the hil-fault program")->capture_default_str();
+  app.add_option("--fault-arg", c.fault_args, "an extra argument for hil-fault (repeatable)")
+      ->allow_extra_args(false);
   adrc::hil::add_mode_option(app, c.mode, "realtime (wall clock) or lockstep (sample by sample)");
   app.add_option("--out,-o", c.out_dir, "run folder: new or empty (see --force)")
       ->capture_default_str();

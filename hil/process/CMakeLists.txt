@@ -6,6 +6,7 @@ find_package(CLI11 REQUIRED)
 add_library(hil_process STATIC
   bus_services.cpp
   child_process.cpp
+  fault_stage.cpp
   launcher.cpp
   options.cpp
   program.cpp

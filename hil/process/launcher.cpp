@@ -18,6 +18,7 @@
 #include "hil/log/run_join.hpp"
 #include "hil/loop/can_bus.hpp"
 #include "hil/process/child_process.hpp"
+#include "hil/process/fault_stage.hpp"
 #include "hil/process/options.hpp"
 #include "hil/process/program.hpp"
 #include "hil/process/scenario_nodes.hpp"
@@ -142,6 +143,8 @@ struct RunEnd {
   std::optional<int> interrupted;  // the signal
   bool timed_out = false;
   bool controller_died = false;
+  bool injector_died = false;  // hil-fault ended before the plant
+  int fault_code = 0;          // hil-fault's exit status (0 without faults)
   double timeout_s = 0.0;
   double wall_s = 0.0;
 };
@@ -159,6 +162,7 @@ std::string launcher_reason(const RunEnd& e) {
     add(buf);
   }
   if (e.controller_died) add("the controller ended before the plant");
+  if (e.injector_died) add("hil-fault ended before the plant");
   return why;
 }
 
@@ -279,14 +283,17 @@ void write_report(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
   }
 }
 
-}  // namespace
-
-int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
-  sim::ScenarioConfig scenario;
+// The scenario with the run's overrides, checked against the options, and the run folder
+// prepared with the effective scenario in it; the exit status when that failed (2: bad options
+// or scenario, 1: the folder).
+std::optional<int> load_run(const LaunchConfig& c, sim::ScenarioConfig& scenario, std::FILE* err) {
   try {
     scenario =
         sim::load_scenario(c.scenario, scenario_overrides(c.overrides, c.actuation, c.escs));
     check_escs_mode(scenario, c.mode, "hil-run");
+    if (const std::string why = check_fault_stage(c, scenario); !why.empty()) {
+      throw std::invalid_argument(why);
+    }
     prepare_run_dir(c);
     std::ofstream(c.out_dir + "/scenario.yaml", std::ios::trunc) << scenario.effective_yaml;
   } catch (const std::invalid_argument& e) {  // ScenarioError, ConfigError
@@ -296,23 +303,20 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
     std::fprintf(err, "hil-run: error: %s\n", e.what());
     return 1;
   }
-  RunEnd end;
-  end.timeout_s = c.timeout_s > 0.0             ? c.timeout_s
-                  : c.mode == RunMode::lockstep ? 60.0 + 20.0 * scenario.duration_s
-                                                : 60.0 + scenario.duration_s;
-  if (const std::string other = bench_on_bus(c.iface, c.fd, std::chrono::milliseconds(300));
-      !other.empty()) {
-    const std::string message = c.iface + " already carries a bench: " + other +
-                                " heard in 0.3 s; stop it or use another --can";
-    std::fprintf(err, "hil-run: error: %s\n", message.c_str());
-    try {
-      write_error_files(c, scenario, end, message);
-    } catch (const std::exception&) {
-    }
-    return 1;
-  }
-  rt::StopSignals signals;  // the children get a clean mask (ChildProcess)
-  const std::vector<std::string> args = common_args(c);
+  return std::nullopt;
+}
+
+// The run's processes: the fault injector (the scenario's bus faults, fault_stage.hpp), the plant
+// and the controller, and their logs.
+struct RunProcesses {
+  std::optional<ChildProcess> injector;
+  std::optional<ChildProcess> plant;
+  std::optional<ChildProcess> controller;
+  std::string plant_log;
+  std::string controller_log;
+};
+
+std::vector<std::string> plant_arguments(const LaunchConfig& c) {
   std::vector<std::string> plant_args = c.plant_args;  // --escs is the plant's alone
   if (c.escs) plant_args.insert(plant_args.begin(), {"--escs", escs_name(*c.escs)});
   // Without the controller's allocation server the plant's ESCs could never leave the anonymous
@@ -321,32 +325,56 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
       c.controller_args.end()) {
     plant_args.push_back("--static-esc-ids");
   }
-  const std::string plant_log = c.out_dir + "/plant.log";
-  const std::string controller_log = c.out_dir + "/controller.log";
-  std::optional<ChildProcess> plant;
-  std::optional<ChildProcess> controller;
+  return plant_args;
+}
+
+// Starts them (the injector first, the controller last); false, with the error files written,
+// when one could not be started.
+bool start_processes(const LaunchConfig& c, const sim::ScenarioConfig& scenario,
+                     const RunEnd& end, RunProcesses& p, std::FILE* err) {
+  const std::vector<std::string> args = common_args(c);
+  p.plant_log = c.out_dir + "/plant.log";
+  p.controller_log = c.out_dir + "/controller.log";
   try {
-    plant.emplace(concat({c.plant_exe}, args, plant_args), plant_log);
-    controller.emplace(concat({c.controller_exe}, args, c.controller_args), controller_log);
+    start_fault_stage(c, scenario, p.injector);
+    p.plant.emplace(concat({c.plant_exe}, with_can(args, plant_iface_of(c, scenario)),
+                           plant_arguments(c)),
+                    p.plant_log);
+    p.controller.emplace(concat({c.controller_exe}, args, c.controller_args), p.controller_log);
   } catch (const std::exception& e) {
     std::fprintf(err, "hil-run: error: %s\n", e.what());
-    if (plant) stop(*plant, std::chrono::seconds(2));
+    if (p.plant) stop(*p.plant, std::chrono::seconds(2));
+    if (p.injector) stop(*p.injector, std::chrono::seconds(2));
     try {
       write_error_files(c, scenario, end, std::string("cannot start: ") + e.what());
     } catch (const std::exception&) {
     }
-    return 1;
+    return false;
   }
-  if (!c.quiet) {
-    std::fprintf(out,
-                 "hil-run: %s (%s) on %s, %s, %s actuation%s%s: plant pid %d, controller pid %d\n",
-                 scenario.name.c_str(), c.scenario.c_str(), c.iface.c_str(), to_string(c.mode),
-                 scenario.controller.actuation == control::ActuationKind::esc ? "esc" : "torque",
-                 scenario.plant.actuation.escs == plant::EscSource::external ? " (external ESCs)"
-                                                                             : "",
-                 c.fd ? ", CAN FD" : "", plant->pid(), controller->pid());
-    std::fflush(out);
+  return true;
+}
+
+void print_started(const LaunchConfig& c, const sim::ScenarioConfig& scenario,
+                   const RunProcesses& p, std::FILE* out) {
+  if (c.quiet) return;
+  std::fprintf(out,
+               "hil-run: %s (%s) on %s, %s, %s actuation%s%s: plant pid %d, controller pid %d\n",
+               scenario.name.c_str(), c.scenario.c_str(), c.iface.c_str(), to_string(c.mode),
+               scenario.controller.actuation == control::ActuationKind::esc ? "esc" : "torque",
+               scenario.plant.actuation.escs == plant::EscSource::external ? " (external ESCs)"
+                                                                           : "",
+               c.fd ? ", CAN FD" : "", p.plant->pid(), p.controller->pid());
+  if (p.injector) {
+    std::fprintf(out, "hil-run: faults: hil-fault pid %d between %s (controller) and %s (plant)\n",
+                 p.injector->pid(), c.iface.c_str(), c.plant_iface.c_str());
   }
+  std::fflush(out);
+}
+
+// Waits for the plant to end (or the controller or injector to die, a signal, the timeout),
+// with a progress line on a terminal, then stops all three; what happened goes into `end`.
+void supervise(const LaunchConfig& c, const sim::ScenarioConfig& scenario, RunProcesses& p,
+               rt::StopSignals& signals, RunEnd& end, std::FILE* out, std::FILE* err) {
   const bool show_progress = c.progress && !c.quiet && ::isatty(::fileno(out)) == 1;
   const auto start = std::chrono::steady_clock::now();
   const auto wall_s = [&start] {
@@ -354,8 +382,12 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
   };
   double next_progress_s = 1.0;
   for (;;) {
-    if (plant->wait_for(std::chrono::milliseconds(0))) break;
-    if (controller->wait_for(std::chrono::milliseconds(0))) {
+    if (p.injector && p.injector->wait_for(std::chrono::milliseconds(0))) {
+      end.injector_died = true;
+      break;
+    }
+    if (p.plant->wait_for(std::chrono::milliseconds(0))) break;
+    if (p.controller->wait_for(std::chrono::milliseconds(0))) {
       end.controller_died = true;
       break;
     }
@@ -375,8 +407,13 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
   if (show_progress) std::fputs("\r\033[K", out);
   end.wall_s = wall_s();
   // The controller goes last (its SIGTERM handling zeroes and disarms on the bus).
-  end.plant_code = stop(*plant, std::chrono::seconds(10));
-  end.controller_code = stop(*controller, std::chrono::seconds(10));
+  end.plant_code = stop(*p.plant, std::chrono::seconds(10));
+  end.controller_code = stop(*p.controller, std::chrono::seconds(10));
+  end.fault_code = p.injector ? stop_fault_stage(*p.injector, c, err) : 0;
+}
+
+// Says how the processes ended; the exit status so far (0 when all is well).
+int report_end(const LaunchConfig& c, const RunEnd& end, const RunProcesses& p, std::FILE* err) {
   int status = 0;
   if (end.interrupted) {
     std::fprintf(err, "hil-run: %s: both processes stopped; logs in %s\n",
@@ -388,18 +425,30 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
                  end.timeout_s);
     status = 1;
   }
+  if (end.injector_died) {
+    std::fprintf(err, "hil-run: hil-fault ended before the plant\n");
+    status = 1;
+  }
+  if (end.fault_code != 0) status = 1;
   if (end.controller_died) {
     std::fprintf(err, "hil-run: the controller ended before the plant\n");
     status = 1;
   }
   if (end.plant_code != 0) {
-    report_failure(err, "hil-plant", end.plant_code, plant_log, c.out_dir);
+    report_failure(err, "hil-plant", end.plant_code, p.plant_log, c.out_dir);
     if (status == 0) status = 1;
   }
   if (end.controller_code != 0) {
-    report_failure(err, "hil-controller", end.controller_code, controller_log, c.out_dir);
+    report_failure(err, "hil-controller", end.controller_code, p.controller_log, c.out_dir);
     if (status == 0) status = 1;
   }
+  return status;
+}
+
+// Joins the logs, judges the run and writes its files; the exit status (the processes' `status`
+// first, then "did not complete" 1, then the criteria's).
+int join_and_judge(const LaunchConfig& c, const sim::ScenarioConfig& scenario, const RunEnd& end,
+                   const RunProcesses& p, int status, std::FILE* out, std::FILE* err) {
   const auto fail_unjudged = [&](const std::string& message) {
     std::fprintf(err, "hil-run: error: %s\n", message.c_str());
     try {
@@ -424,6 +473,7 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
     extra["fd"] = c.fd;
     extra["plant_exit"] = end.plant_code;
     extra["controller_exit"] = end.controller_code;
+    if (p.injector) extra["faults"] = fault_stage_json(c, end.fault_code);
     // The plant's last step (+ one period): the failsafe the controller trips after it, when
     // the IMU stops, is not one of the run (verdict::bus_facts).
     if (const auto tick =
@@ -440,8 +490,8 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
                    static_cast<unsigned long long>(r.join.plant_rows_dropped));
     }
     if (!c.quiet) {
-      std::fprintf(out, "%s%s", tail_lines(plant_log, 1).c_str(),
-                   tail_lines(controller_log, 1).c_str());
+      std::fprintf(out, "%s%s", tail_lines(p.plant_log, 1).c_str(),
+                   tail_lines(p.controller_log, 1).c_str());
       std::fprintf(out, "joined %zu rows (%llu samples unmatched)\n", r.join.rows.size(),
                    static_cast<unsigned long long>(r.join.unmatched));
       std::fputs(sim::metrics_summary(r.metrics).c_str(), out);
@@ -465,6 +515,35 @@ int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
     return 1;
   }
   return v.ok() ? 0 : static_cast<int>(ExitStatus::criteria_failed);
+}
+
+}  // namespace
+
+int launch(const LaunchConfig& c, std::FILE* out, std::FILE* err) {
+  sim::ScenarioConfig scenario;
+  if (const std::optional<int> failed = load_run(c, scenario, err)) return *failed;
+  RunEnd end;
+  end.timeout_s = c.timeout_s > 0.0             ? c.timeout_s
+                  : c.mode == RunMode::lockstep ? 60.0 + 20.0 * scenario.duration_s
+                                                : 60.0 + scenario.duration_s;
+  if (const std::string other = bench_on_bus(c.iface, c.fd, std::chrono::milliseconds(300));
+      !other.empty()) {
+    const std::string message = c.iface + " already carries a bench: " + other +
+                                " heard in 0.3 s; stop it or use another --can";
+    std::fprintf(err, "hil-run: error: %s\n", message.c_str());
+    try {
+      write_error_files(c, scenario, end, message);
+    } catch (const std::exception&) {
+    }
+    return 1;
+  }
+  rt::StopSignals signals;  // the children get a clean mask (ChildProcess)
+  RunProcesses p;
+  if (!start_processes(c, scenario, end, p, err)) return 1;
+  print_started(c, scenario, p, out);
+  supervise(c, scenario, p, signals, end, out, err);
+  const int status = report_end(c, end, p, err);
+  return join_and_judge(c, scenario, end, p, status, out, err);
 }
 
 }  // namespace adrc::hil

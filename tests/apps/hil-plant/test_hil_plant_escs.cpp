@@ -25,7 +25,7 @@ namespace {
 using Json = nlohmann::json;
 using namespace std::chrono_literals;
 
-constexpr double kDuration_s = 20.0;
+constexpr double kDuration_s = 12.0;  // 7 s after the scenario's settling time of 5 s
 
 Json read_json(const std::filesystem::path& f) {
   return Json::parse(test::read_text(f));
@@ -133,7 +133,7 @@ RunFigures run_paper_esc(const std::string& iface, const std::filesystem::path& 
   EXPECT_TRUE(p["allocations"]["counted"].get<bool>());
   EXPECT_EQ(p["allocations"]["count"].get<int>(), 0);
   EXPECT_EQ(c["allocations"]["count"].get<int>(), 0);
-  EXPECT_GT(mm["samples_after_settle"].get<int>(), 0.5 * 15 * test::kRealtimeRateHz);
+  EXPECT_GT(mm["samples_after_settle"].get<int>(), 0.5 * (kDuration_s - 5.0) * test::kRealtimeRateHz);
   EXPECT_EQ(p["esc_source"].get<std::string>(), external ? "external" : "emulated");
   if (external) {
     // The plant sent nothing for ESC nodes and took every motor's speed from its hil-esc node.
@@ -141,7 +141,7 @@ RunFigures run_paper_esc(const std::string& iface, const std::filesystem::path& 
     EXPECT_TRUE(c["preflight"]["ok"].get<bool>()) << c["preflight"].dump();
     int late = 0;
     for (const Json& e : p["external_escs"]) {
-      // hil-esc reports at 50 Hz: nearly every report of the 20 s reaches the plant.
+      // hil-esc reports at 50 Hz: nearly every report of the run reaches the plant.
       EXPECT_GT(e["statuses"].get<int>(), 0.9 * 50 * kDuration_s) << e.dump();
       EXPECT_GE(e["node_id"].get<int>(), 1) << e.dump();
       late += e["late"].get<int>();
