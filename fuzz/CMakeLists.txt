@@ -125,7 +125,7 @@ adrc_fuzz_target(scenario_loader FUZZ_LIBS config_fuzz REPLAY_LIBS sim
 adrc_fuzz_target(fault_plan FUZZ_LIBS config_fuzz REPLAY_LIBS sim
                  MAX_LEN 4096 DICT ${CMAKE_CURRENT_SOURCE_DIR}/yaml.dict SMOKE_RUNS 3000)
 # The gate's own source, instrumented, and the IDL types it reads (no DDS library code runs).
-adrc_fuzz_target(reference_gate FUZZ_LIBS adrc_dds_idl CycloneDDS::ddsc REPLAY_LIBS dds
+adrc_fuzz_target(reference_gate FUZZ_LIBS adrc_dds_idl adrc_common CycloneDDS::ddsc REPLAY_LIBS dds
                  SOURCES $<$<BOOL:${ADRC_BUILD_FUZZERS}>:${PROJECT_SOURCE_DIR}/dds/reference_validation.cpp>
                  MAX_LEN 512)
 if(ADRC_BUILD_FUZZERS)

@@ -166,6 +166,7 @@ Json controller_summary(const RunInfo& info, const rt::RtSetupReport& report,
   n["steps"] = c.steps;
   n["held_commands"] = c.held;
   n["zero_commands"] = c.zero_commands;
+  n["throttle_capped"] = c.throttle_capped;
   n["duplicates_answered"] = c.duplicates_answered;
   n["unexpected_format"] = c.unexpected_format;
   n["esc_status_received"] = c.esc_status;

@@ -41,6 +41,7 @@ void ControllerNodeConfig::validate() const {
   failsafe.validate();
   require_range("ControllerNodeConfig", "node_id", node_id, 1, dc::kMaxNodeId);
   require_range("ControllerNodeConfig", "esc_count", static_cast<std::int64_t>(esc_count), 1, 4);
+  require_range("ControllerNodeConfig", "max_throttle", max_throttle, 1e-3, 1.0, "");
   require_range("ControllerNodeConfig", "arming_status_rate_hz", arming_status_rate_hz, 1e-3,
                 1000.0, "Hz");
   require_range("ControllerNodeConfig", "node_status_rate_hz", node_status_rate_hz, 1.0, 1000.0,
@@ -61,7 +62,8 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, std::int64_t 
       node_status_period_ns_(period_ns_of(config_.node_status_rate_hz)),
       next_arming_ns_(start_ns),
       next_node_status_ns_(start_ns),
-      out_(controller_.last_output()) {}
+      out_(controller_.last_output()),
+      max_raw_(static_cast<std::int32_t>(std::lround(config_.max_throttle * 8191.0))) {}
 
 FrameOutcome ControllerNode::on_frame(const can::Frame& frame, const RxTime& time, TxBatch& tx,
                                       ControllerRecord& rec) noexcept {
@@ -229,9 +231,15 @@ void ControllerNode::append_command(std::uint32_t counter, std::int64_t now_ns,
       torque_sent_[i] = scale_ * out_.torque_applied_B_Nm(static_cast<Eigen::Index>(i));
     }
   } else {
+    bool capped = false;
     for (std::size_t i = 0; i < config_.esc_count; ++i) {
       esc_sent_[i] = static_cast<std::int32_t>(std::lround(scale_ * out_.esc_raw[i]));
+      if (esc_sent_[i] > max_raw_) {
+        esc_sent_[i] = max_raw_;
+        capped = true;
+      }
     }
+    if (capped) ++counters_.throttle_capped;
   }
   append_actuation(counter, now_ns, true, tx);
 }

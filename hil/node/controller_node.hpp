@@ -49,6 +49,9 @@ struct ControllerNodeConfig {
   // plant takes the first RawCommand after sample k as the answer to k).
   RunMode mode = RunMode::realtime;
   std::size_t esc_count = 4;  // RawCommand length, 1..4
+  // Esc actuation: no RawCommand value above max_throttle * 8191 (a bench with real motors
+  // starts low; hil-controller --max-throttle), (0, 1].
+  double max_throttle = 1.0;
   FailsafeConfig failsafe;
   double arming_status_rate_hz = 10.0;   // (0, 1000]
   double node_status_rate_hz = 1.0;      // [1, 1000] (DroneCAN: at least 1 Hz)
@@ -73,6 +76,7 @@ struct ControllerNodeCounters {
   std::uint64_t steps = 0;    // samples that ran the law
   std::uint64_t held = 0;     // invalid samples answered with the held command
   std::uint64_t zero_commands = 0;
+  std::uint64_t throttle_capped = 0;  // RawCommands with a value cut to max_throttle
   std::uint64_t duplicates_answered = 0;
   std::uint64_t unexpected_format = 0;  // classic IMU frames on an FD node or the reverse
   std::uint64_t esc_status = 0;         // uavcan.equipment.esc.Status received
@@ -172,6 +176,7 @@ class ControllerNode {
   TxBatch last_command_;
   control::ControllerOutput out_;  // the last law output (zero before the first)
   double scale_ = 0.0;             // ramp factor of the last armed sample
+  std::int32_t max_raw_ = 8191;    // max_throttle as a RawCommand value
   Vec3d torque_sent_{};
   Motor4i esc_sent_{};
   // The sample of the current record.

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "can/interface.hpp"
 #include "hil/log/record_log.hpp"
 #include "hil/log/summary.hpp"
 #include "hil/loop/controller_loop.hpp"
@@ -144,8 +145,54 @@ void add_controller_options(CLI::App& app, ControllerProgramOptions& o) {
   app.add_option("--rearm-ramp", n.rearm_ramp_samples,
                  "samples over which the command ramps from zero after a re-arm")
       ->capture_default_str();
+  app.add_option("--max-throttle", n.max_throttle,
+                 "esc actuation: no motor command above this fraction of full scale (a bench "
+                 "with real motors starts low; capped commands are counted)")
+      ->capture_default_str();
+  app.add_flag("--arm", n.arm,
+               "esc actuation on a real (not virtual) CAN interface: arm the real ESCs (without "
+               "it the controller refuses to start there; remove the propellers)");
   add_bus_service_options(app, o.services);
 }
+
+std::string real_bus_arming_refusal(const std::string& iface, bool esc_actuation,
+                                    bool real_can_interface, bool arm) {
+  if (!esc_actuation || !real_can_interface || arm) return "";
+  return iface + " is a real CAN interface: esc actuation would arm real ESCs and spin their "
+                 "motors; refusing without --arm (remove the propellers first; --max-throttle "
+                 "caps the commands)";
+}
+
+namespace {
+
+// Esc actuation on a real CAN interface drives real motors: only with --arm, and with a warning.
+// An interface that cannot be queried is left to the bus's own error when it is opened.
+void check_arming_on_a_real_bus(const ControllerProgramOptions& o,
+                                const sim::ScenarioConfig& scenario) {
+  const bool esc = scenario.controller.actuation == control::ActuationKind::esc;
+  if (!esc) return;
+  can::InterfaceInfo info;
+  try {
+    info = can::query_interface(o.process.iface);
+  } catch (const std::exception&) {
+    return;
+  }
+  const bool real = info.is_can() && !info.is_virtual();
+  if (const std::string no = real_bus_arming_refusal(o.process.iface, esc, real, o.node.arm);
+      !no.empty()) {
+    throw std::invalid_argument(no);
+  }
+  if (!real) return;
+  char cap[32];
+  std::snprintf(cap, sizeof cap, "%.0f %%", o.node.max_throttle * 100.0);
+  std::fprintf(stderr,
+               "hil-controller: WARNING: arming the real ESCs on %s (--arm): the motors will spin, "
+               "up to %s of full scale (--max-throttle). REMOVE THE PROPELLERS. Ctrl-C stops and "
+               "disarms.\n",
+               o.process.iface.c_str(), cap);
+}
+
+}  // namespace
 
 void add_plant_options(CLI::App& app, PlantProgramOptions& o) {
   add_process_options(app, o.process,
@@ -379,6 +426,7 @@ int controller_main(int argc, char** argv, const ProgramHooks& hooks) {
         scenario = load_scenario(o.process);
         controller_node_config(scenario, with_process(o.node, o.process));  // validates options
         if (o.process.dds.enabled) o.process.dds.validate();
+        check_arming_on_a_real_bus(o, scenario);
       },
       [&] { return run_controller(o, scenario, hooks); });
 }

@@ -41,6 +41,10 @@ struct PlantProgramOptions {
 };
 
 void add_controller_options(CLI::App& app, ControllerProgramOptions& o);
+// Why hil-controller refuses to start: esc actuation on a real (not virtual) CAN interface
+// without --arm; "" when it may. Pure.
+std::string real_bus_arming_refusal(const std::string& iface, bool esc_actuation,
+                                    bool real_can_interface, bool arm);
 void add_plant_options(CLI::App& app, PlantProgramOptions& o);
 
 // One run of the process with a loaded scenario; the exit status (docs/hil.md). Throws

@@ -51,6 +51,8 @@ ControllerNodeConfig controller_node_config(const sim::ScenarioConfig& s,
   c.node_id = o.node_id;
   c.fd = o.fd;
   c.mode = o.mode;
+  require_range("hil-controller", "--max-throttle", o.max_throttle, 1e-3, 1.0, "");
+  c.max_throttle = o.max_throttle;
   require_range("hil-controller", "--imu-timeout-periods", o.imu_timeout_periods, 1, 100'000);
   require_range("hil-controller", "--lockstep-imu-timeout", o.lockstep_imu_timeout_s, 0.001, 60.0,
                 "s");

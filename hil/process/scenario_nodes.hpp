@@ -23,6 +23,8 @@ struct ControllerOptions {
   std::uint32_t max_invalid_in_row = 5;
   std::uint32_t rearm_valid_samples = 50;
   std::uint32_t rearm_ramp_samples = 100;
+  double max_throttle = 1.0;  // esc actuation: RawCommand cap, a fraction of full scale
+  bool arm = false;           // esc actuation on a real (not virtual) CAN interface: required
 };
 
 struct PlantOptions {

@@ -156,6 +156,30 @@ TEST(ControllerNode, EscActuationSendsTheMixersRawCommand) {
   }
 }
 
+TEST(ControllerNode, MaxThrottleCapsEveryRawCommandValueAndCountsTheCappedCommands) {
+  // Hover is about 1600 of 8191 (20 %): a 15 % cap (1229) cuts every motor's command.
+  ControllerNodeConfig cfg = test::controller_config(true);
+  cfg.max_throttle = 0.15;
+  Harness h(cfg);
+  Harness uncapped_h(test::controller_config(true));
+  for (std::uint32_t k = 0; k < 20; ++k) {
+    const auto capped = h.sample(k, k * kMs).all<dc::RawCommand>();
+    const auto uncapped = uncapped_h.sample(k, k * kMs).all<dc::RawCommand>();
+    ASSERT_EQ(capped.size(), 1u);
+    ASSERT_EQ(uncapped.size(), 1u);
+    for (std::size_t i = 0; i < 4; ++i) {
+      ASSERT_GT(uncapped[0].cmd[i], 1229) << k << " " << i;
+      EXPECT_EQ(capped[0].cmd[i], 1229) << k << " " << i;
+    }
+  }
+  EXPECT_EQ(h.node.counters().throttle_capped, 20u);
+  EXPECT_EQ(uncapped_h.node.counters().throttle_capped, 0u);
+  cfg.max_throttle = 0.0;
+  EXPECT_THROW(ControllerNode(cfg, 0), std::invalid_argument);
+  cfg.max_throttle = 1.5;
+  EXPECT_THROW(ControllerNode(cfg, 0), std::invalid_argument);
+}
+
 TEST(ControllerNode, ADuplicateIsAnsweredWithTheSameFramesAndNoStep) {
   for (bool esc : {false, true}) {
     Harness h(test::controller_config(esc));

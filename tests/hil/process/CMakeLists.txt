@@ -1,6 +1,6 @@
 # The processes (hil/process): the loopback of both nodes built from a scenario against hil-sim;
 # stop signals and child processes; the support shared by the process tests in tests/apps/hil-*.
-add_executable(test_hil_process test_loopback.cpp)
+add_executable(test_hil_process test_arming.cpp test_loopback.cpp)
 target_link_libraries(test_hil_process PRIVATE hil_process adrc_hil_test_support GTest::gtest_main)
 target_compile_definitions(test_hil_process PRIVATE ADRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 adrc_target_defaults(test_hil_process)
