@@ -95,6 +95,17 @@ TEST(FaultPlanYaml, TheExampleOfEveryFaultMapsOntoThePlan) {
   EXPECT_EQ(b.bitrate_bps, 1e6);
 }
 
+TEST(FaultPlanYaml, ANameThatIsNotUtf8IsRefusedNotWrittenIntoJson) {
+  // Found by fuzz_fault_plan (fuzz/regression/fault_plan/crash-b82ee608...): such a name made
+  // the plan's JSON (hil-fault --check, its summary) throw.
+  EXPECT_EQ(error_of("rules:\n  - name: IMU \x98" " drops\n    drop: {probability: 1}\n"),
+            "f.yaml:2: rules[0].name: expected UTF-8 text, got other bytes");
+  EXPECT_NE(error_of("rules:\n  - name: \xc0\xaf\n    drop: {probability: 1}\n"),
+            "accepted");  // an overlong form
+  EXPECT_EQ(error_of("rules:\n  - name: Bl\xc3\xa4" "ck\xe2\x80\x94" "out\n    drop: {probability: 1}\n"),
+            "accepted");  // well-formed UTF-8 is a name like any other
+}
+
 TEST(FaultPlanYaml, EveryShippedPlanLoads) {
   for (const auto& e : std::filesystem::directory_iterator(test::source_dir() / "scenarios" / "faults")) {
     EXPECT_NO_THROW(load_fault_plan(e.path().string())) << e.path();
