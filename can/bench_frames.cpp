@@ -470,8 +470,9 @@ void BenchCounters::count(BenchStatus s) noexcept {
 }
 
 std::uint64_t BenchCounters::rejected() const noexcept {
-  return unknown_id + wrong_length + wrong_format + reserved_bits + non_finite + out_of_range +
-         invalid_quaternion;
+  std::uint64_t sum = 0;
+  visit_rejections(*this, [&sum](const char*, std::uint64_t n) noexcept { sum += n; });
+  return sum;
 }
 
 std::optional<ImuSample> ImuPairer::add(const ImuRate& rate) noexcept {

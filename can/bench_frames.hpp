@@ -175,6 +175,19 @@ struct BenchCounters {
   std::uint64_t rejected() const noexcept;
 };
 
+// Every rejection kind of BenchCounters once (not `decoded`), with the name the summaries give
+// it: v(name, count). rejected() is their sum. RT-safe if v is.
+template <class V>
+void visit_rejections(const BenchCounters& c, V&& v) {
+  v("unknown_id", c.unknown_id);
+  v("wrong_length", c.wrong_length);
+  v("wrong_format", c.wrong_format);
+  v("reserved_bits", c.reserved_bits);
+  v("non_finite", c.non_finite);
+  v("out_of_range", c.out_of_range);
+  v("invalid_quaternion", c.invalid_quaternion);
+}
+
 // decode_frame plus counters.
 class BenchDecoder {
  public:

@@ -75,6 +75,20 @@ struct PlantCounters {
   std::uint64_t non_finite_steps = 0;          // a sub-step gave a non-finite state: undone
 };
 
+// Every counter of PlantCounters once, with the name the summaries give it: v(name, count).
+template <class V>
+void visit_counters(const PlantCounters& c, V&& v) {
+  v("rejected_torque_commands", c.rejected_torque_commands);
+  v("clamped_torque_commands", c.clamped_torque_commands);
+  v("clamped_esc_values", c.clamped_esc_values);
+  v("rejected_motor_speeds", c.rejected_motor_speeds);
+  v("clamped_motor_speeds", c.clamped_motor_speeds);
+  v("wrong_mode_commands", c.wrong_mode_commands);
+  v("rejected_steps", c.rejected_steps);
+  v("clamped_steps", c.clamped_steps);
+  v("non_finite_steps", c.non_finite_steps);
+}
+
 class Plant {
  public:
   static constexpr double kMaxStepS = 1.0;  // longest dt one step() integrates

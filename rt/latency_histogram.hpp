@@ -35,6 +35,19 @@ struct LatencySummary {
   std::int64_t max_ns = 0;  // exact
 };
 
+// Every field of LatencySummary once, with the name the summaries give it: v(name, value).
+template <class V>
+void visit_fields(const LatencySummary& s, V&& v) {
+  v("count", s.count);
+  v("min_ns", s.min_ns);
+  v("mean_ns", s.mean_ns);
+  v("p50_ns", s.p50_ns);
+  v("p99_ns", s.p99_ns);
+  v("p999_ns", s.p999_ns);
+  v("max_ns", s.max_ns);
+  v("negative_count", s.negative_count);
+}
+
 class LatencyHistogram {
  public:
   static constexpr std::int64_t kUnitNs = 1'000;

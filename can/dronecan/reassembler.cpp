@@ -10,9 +10,9 @@
 namespace adrc::can::dronecan {
 
 std::uint64_t RxCounters::rejected_frames() const noexcept {
-  return not_extended + fd_frame + empty_frame + not_addressed + unaccepted_type +
-         anonymous_multi_frame + missed_start + wrong_toggle + unexpected_transfer_id +
-         short_first_frame + payload_overflow + bad_crc + sessions_full + anonymous_service;
+  std::uint64_t sum = 0;
+  visit_rejections(*this, [&sum](const char*, std::uint64_t n) noexcept { sum += n; });
+  return sum;
 }
 
 Reassembler::Reassembler(const ReassemblerConfig& config) : config_(config) {

@@ -97,6 +97,26 @@ struct RxCounters {
   std::uint64_t rejected_frames() const noexcept;
 };
 
+// Every rejection kind of RxCounters once, with the name the summaries give it: v(name, count).
+// rejected_frames() is their sum; hil/log/summary.cpp reports them by kind. RT-safe if v is.
+template <class V>
+void visit_rejections(const RxCounters& c, V&& v) {
+  v("not_extended", c.not_extended);
+  v("fd_frame", c.fd_frame);
+  v("empty_frame", c.empty_frame);
+  v("not_addressed", c.not_addressed);
+  v("unaccepted_type", c.unaccepted_type);
+  v("anonymous_multi_frame", c.anonymous_multi_frame);
+  v("missed_start", c.missed_start);
+  v("wrong_toggle", c.wrong_toggle);
+  v("unexpected_transfer_id", c.unexpected_transfer_id);
+  v("short_first_frame", c.short_first_frame);
+  v("payload_overflow", c.payload_overflow);
+  v("bad_crc", c.bad_crc);
+  v("sessions_full", c.sessions_full);
+  v("anonymous_service", c.anonymous_service);
+}
+
 // What the receiver knows of a data type: its signature and maximum payload. Return nullopt for
 // types that should be ignored. Must be noexcept and real-time safe.
 struct AcceptedType {

@@ -21,35 +21,14 @@ Json allocations_json(bool counted, std::uint64_t count, std::uint64_t after, st
 }  // namespace
 
 Json dronecan_rejections_json(const can::dronecan::RxCounters& c) {
-  Json j;
-  j["not_extended"] = c.not_extended;
-  j["fd_frame"] = c.fd_frame;
-  j["empty_frame"] = c.empty_frame;
-  j["not_addressed"] = c.not_addressed;
-  j["unaccepted_type"] = c.unaccepted_type;
-  j["anonymous_multi_frame"] = c.anonymous_multi_frame;
-  j["missed_start"] = c.missed_start;
-  j["wrong_toggle"] = c.wrong_toggle;
-  j["unexpected_transfer_id"] = c.unexpected_transfer_id;
-  j["short_first_frame"] = c.short_first_frame;
-  j["payload_overflow"] = c.payload_overflow;
-  j["bad_crc"] = c.bad_crc;
-  j["sessions_full"] = c.sessions_full;
+  Json j = fields_json(c, [](const can::dronecan::RxCounters& r, auto&& v) { visit_rejections(r, v); });
   j["incomplete"] = c.incomplete;
   j["timeout"] = c.timeout;
   return j;
 }
 
 Json bench_rejections_json(const can::bench::BenchCounters& c) {
-  Json j;
-  j["unknown_id"] = c.unknown_id;
-  j["wrong_length"] = c.wrong_length;
-  j["wrong_format"] = c.wrong_format;
-  j["reserved_bits"] = c.reserved_bits;
-  j["non_finite"] = c.non_finite;
-  j["out_of_range"] = c.out_of_range;
-  j["invalid_quaternion"] = c.invalid_quaternion;
-  return j;
+  return fields_json(c, [](const can::bench::BenchCounters& b, auto&& v) { visit_rejections(b, v); });
 }
 
 namespace {
@@ -109,15 +88,7 @@ Json log_health_json(const LogHealth& h) {
 }
 
 Json latency_json(const rt::LatencySummary& s) {
-  Json j;
-  j["count"] = s.count;
-  j["min_ns"] = s.min_ns;
-  j["mean_ns"] = s.mean_ns;
-  j["p50_ns"] = s.p50_ns;
-  j["p99_ns"] = s.p99_ns;
-  j["p999_ns"] = s.p999_ns;
-  j["max_ns"] = s.max_ns;
-  return j;
+  return fields_json(s, [](const rt::LatencySummary& l, auto&& v) { rt::visit_fields(l, v); });
 }
 
 Json rt_json(const rt::RtSetupReport& report) {
@@ -160,50 +131,18 @@ Json controller_summary(const RunInfo& info, const rt::RtSetupReport& report,
   t["overruns"] = loop.overruns;
   t["wakeups"] = loop.wakeups;
   j["timing"] = t;
-  const ControllerNodeCounters& c = node.counters();
-  Json n;
-  n["samples"] = c.samples;
-  n["steps"] = c.steps;
-  n["held_commands"] = c.held;
-  n["zero_commands"] = c.zero_commands;
-  n["throttle_capped"] = c.throttle_capped;
-  n["duplicates_answered"] = c.duplicates_answered;
-  n["unexpected_format"] = c.unexpected_format;
-  n["esc_status_received"] = c.esc_status;
-  n["node_status_received"] = c.node_status;
-  n["arming_status_sent"] = c.arming_status_sent;
-  n["node_status_sent"] = c.node_status_sent;
-  n["records"] = c.records;
+  Json n = counters_json(node.counters());
   n["records_dropped"] = records_dropped;
-  n["id_conflicts"] = c.id_conflicts;
-  n["foreign_commands"] = c.foreign_commands;
   n["conflict_before_arming"] = node.conflict_before_arming();
   j["node"] = n;
-  const ImuCheckCounters& k = node.checker().counters();
-  Json imu;
-  imu["samples"] = k.samples;
-  imu["ok"] = k.ok;
-  imu["not_valid"] = k.not_valid;
-  imu["non_finite"] = k.non_finite;
-  imu["not_unit"] = k.not_unit;
-  imu["duplicates"] = k.duplicates;
-  imu["discontinuities"] = k.discontinuities;
-  imu["lost"] = k.lost;
-  imu["resyncs"] = k.resyncs;
+  Json imu = counters_json(node.checker().counters());
   imu["unpaired_halves"] = node.pairer().counters().unpaired;
   j["imu"] = imu;
   const Failsafe& f = node.failsafe();
   Json fs;
   fs["state"] = to_string(f.state());
   fs["reason"] = to_string(f.reason());
-  fs["failsafes"] = f.counters().failsafes;
-  fs["timeouts"] = f.counters().timeouts;
-  fs["invalid_runs"] = f.counters().invalid_runs;
-  fs["esc_faults"] = f.counters().esc_faults;
-  fs["arms"] = f.counters().arms;
-  fs["rearms"] = f.counters().rearms;
-  fs["valid_samples"] = f.counters().valid_samples;
-  fs["invalid_samples"] = f.counters().invalid_samples;
+  fs.update(counters_json(f.counters()));
   Json events = Json::array();
   for (std::size_t i = 0; i < f.event_count(); ++i) {
     const FailsafeEvent& e = f.event(i);
@@ -239,34 +178,17 @@ Json plant_summary(const RunInfo& info, const rt::RtSetupReport& report, const P
   t["overruns"] = loop.wake.overruns;
   t["skipped_periods"] = loop.wake.skipped_periods;
   j["timing"] = t;
-  const PlantNodeCounters& c = node.counters();
-  Json n;
-  n["steps"] = c.steps;
+  Json n = counters_json(node.counters());
   n["plant_time_s"] = static_cast<double>(node.plant_time_ns()) * 1e-9;
-  n["imu_samples"] = c.imu_samples;
-  n["imu_encode_errors"] = c.imu_encode_errors;
-  n["torque_commands"] = c.torque_commands;
-  n["raw_commands"] = c.raw_commands;
-  n["arming_status"] = c.arming_status;
-  n["controller_frames"] = c.controller_frames;
-  n["torque_timeouts"] = c.torque_timeouts;
-  n["esc_status_sent"] = c.esc_status_sent;
-  n["node_status_sent"] = c.node_status_sent;
-  n["esc_status_received"] = c.esc_status_received;
-  n["esc_status_ignored"] = c.esc_status_ignored;
   n["records"] = loop.records;
   n["records_dropped"] = records_dropped;
   j["node"] = n;
   Json esc = Json::array();
   for (std::size_t i = 0; i < node.escs().config().count; ++i) {
     const EscState& e = node.escs().esc(i);
-    esc.push_back(Json{{"index", i},
-                       {"armed", e.armed},
-                       {"commands", e.commands},
-                       {"ignored_disarmed", e.ignored_disarmed},
-                       {"timeouts", e.timeouts},
-                       {"arms", e.arms},
-                       {"disarms", e.disarms}});
+    Json one{{"index", i}, {"armed", e.armed}};
+    one.update(counters_json(e));
+    esc.push_back(one);
   }
   j["escs"] = esc;
   j["esc_source"] = node.external_escs() ? "external" : "emulated";
@@ -282,9 +204,6 @@ Json plant_summary(const RunInfo& info, const rt::RtSetupReport& report, const P
                                       : (e.allocated ? "allocated" : "anonymous")}});
     }
     j["esc_nodes"] = nodes;
-    n["allocation_requests"] = c.allocation_requests;
-    n["allocation_messages"] = c.allocation_messages;
-    j["node"] = n;
   }
   if (node.external_escs()) {
     // What the real ESCs reported: the motor speeds of this run came from these.
@@ -312,13 +231,7 @@ Json plant_summary(const RunInfo& info, const rt::RtSetupReport& report, const P
   ls["unsolicited"] = loop.lockstep.unsolicited;
   ls["resends"] = loop.lockstep_resends;
   j["lockstep"] = ls;
-  const plant::PlantCounters& pc = node.plant().counters();
-  j["plant"] = Json{{"rejected_torque_commands", pc.rejected_torque_commands},
-                    {"clamped_torque_commands", pc.clamped_torque_commands},
-                    {"clamped_esc_values", pc.clamped_esc_values},
-                    {"rejected_motor_speeds", pc.rejected_motor_speeds},
-                    {"clamped_motor_speeds", pc.clamped_motor_speeds},
-                    {"non_finite_steps", pc.non_finite_steps}};
+  j["plant"] = counters_json(node.plant().counters());
   j["bus"] = bus_json(bus, node.dispatcher(), node.sender());
   return j;
 }

@@ -37,6 +37,20 @@ struct RunInfo {
 RunInfo run_info(std::string program, std::string scenario, std::string source, RunMode mode,
                  std::string iface, bool fd, std::string actuation, double rate_hz);
 
+// A JSON object of every field a visitor lists (visit_counters, visit_rejections, visit_fields
+// beside each struct), in its order, under the names it gives: the one description of the
+// struct's fields, so that a new counter is one line there and appears here by itself.
+template <class T, class Visit>
+Json fields_json(const T& fields, Visit visit) {
+  Json j = Json::object();
+  visit(fields, [&j](const char* name, const auto& value) { j[name] = value; });
+  return j;
+}
+template <class T>
+Json counters_json(const T& counters) {
+  return fields_json(counters, [](const T& c, auto&& v) { visit_counters(c, v); });
+}
+
 // Every rejection of the decoders by kind (can/dronecan/reassembler.hpp, can/bench_frames.hpp),
 // in the summaries' "bus" part next to their totals.
 Json dronecan_rejections_json(const can::dronecan::RxCounters& counters);

@@ -92,6 +92,28 @@ struct ControllerNodeCounters {
   std::uint64_t foreign_commands = 0;
 };
 
+// Every counter of ControllerNodeCounters once, with the name the summaries give it:
+// v(name, count) (controller-summary.json's "node"). RT-safe if v is.
+template <class V>
+void visit_counters(const ControllerNodeCounters& c, V&& v) {
+  v("samples", c.samples);
+  v("steps", c.steps);
+  v("held_commands", c.held);
+  v("zero_commands", c.zero_commands);
+  v("throttle_capped", c.throttle_capped);
+  v("duplicates_answered", c.duplicates_answered);
+  v("unexpected_format", c.unexpected_format);
+  v("esc_status_received", c.esc_status);
+  v("node_status_received", c.node_status);
+  v("arming_status_sent", c.arming_status_sent);
+  v("node_status_sent", c.node_status_sent);
+  v("records", c.records);
+  v("references_accepted", c.references_accepted);
+  v("references_rejected", c.references_rejected);
+  v("id_conflicts", c.id_conflicts);
+  v("foreign_commands", c.foreign_commands);
+}
+
 class ControllerNode {
  public:
   // start_ns: the node's start on the caller's monotonic clock (uptime, first housekeeping).

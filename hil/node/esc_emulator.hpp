@@ -43,6 +43,17 @@ struct EscState {
   std::uint64_t disarms = 0;
 };
 
+// The counters of EscState once (not its state), with the name the summaries give them:
+// v(name, count).
+template <class V>
+void visit_counters(const EscState& e, V&& v) {
+  v("commands", e.commands);
+  v("ignored_disarmed", e.ignored_disarmed);
+  v("timeouts", e.timeouts);
+  v("arms", e.arms);
+  v("disarms", e.disarms);
+}
+
 class EscBank {
  public:
   explicit EscBank(const EscConfig& config = {});

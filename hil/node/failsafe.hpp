@@ -86,6 +86,21 @@ struct FailsafeCounters {
   std::uint64_t events = 0;        // state changes (the last kEventLog are kept)
 };
 
+// Every counter of FailsafeCounters once, with the name the summaries give it: v(name, count).
+// RT-safe if v is.
+template <class V>
+void visit_counters(const FailsafeCounters& c, V&& v) {
+  v("failsafes", c.failsafes);
+  v("timeouts", c.timeouts);
+  v("invalid_runs", c.invalid_runs);
+  v("esc_faults", c.esc_faults);
+  v("arms", c.arms);
+  v("rearms", c.rearms);
+  v("valid_samples", c.valid_samples);
+  v("invalid_samples", c.invalid_samples);
+  v("state_changes", c.events);
+}
+
 class Failsafe {
  public:
   static constexpr std::size_t kEventLog = 32;

@@ -56,6 +56,21 @@ struct ImuCheckCounters {
   std::uint64_t resyncs = 0;  // discontinuities after which the stream was followed
 };
 
+// Every counter of ImuCheckCounters once, with the name the summaries give it: v(name, count).
+// RT-safe if v is.
+template <class V>
+void visit_counters(const ImuCheckCounters& c, V&& v) {
+  v("samples", c.samples);
+  v("ok", c.ok);
+  v("not_valid", c.not_valid);
+  v("non_finite", c.non_finite);
+  v("not_unit", c.not_unit);
+  v("duplicates", c.duplicates);
+  v("discontinuities", c.discontinuities);
+  v("lost", c.lost);
+  v("resyncs", c.resyncs);
+}
+
 struct ImuCheckConfig {
   unsigned counter_bits = 8;           // 8 (classic ImuRate/ImuAttitude) or 32 (ImuFd)
   std::uint32_t max_gap = 1000;        // the largest counter step ever taken as lost samples, >= 1

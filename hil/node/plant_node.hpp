@@ -112,6 +112,26 @@ struct PlantNodeCounters {
   std::uint64_t allocation_requests = 0;  // sent by the emulated ESCs while anonymous
 };
 
+// Every counter of PlantNodeCounters once, with the name the summaries give it: v(name, count)
+// (plant-summary.json's "node"). RT-safe if v is.
+template <class V>
+void visit_counters(const PlantNodeCounters& c, V&& v) {
+  v("steps", c.steps);
+  v("imu_samples", c.imu_samples);
+  v("imu_encode_errors", c.imu_encode_errors);
+  v("torque_commands", c.torque_commands);
+  v("raw_commands", c.raw_commands);
+  v("arming_status", c.arming_status);
+  v("controller_frames", c.controller_frames);
+  v("torque_timeouts", c.torque_timeouts);
+  v("esc_status_sent", c.esc_status_sent);
+  v("node_status_sent", c.node_status_sent);
+  v("esc_status_received", c.esc_status_received);
+  v("esc_status_ignored", c.esc_status_ignored);
+  v("allocation_messages", c.allocation_messages);
+  v("allocation_requests", c.allocation_requests);
+}
+
 // One emulated ESC's node: its ID (0 while anonymous).
 struct EscNodeState {
   std::uint8_t node_id = 0;

@@ -37,10 +37,7 @@ using namespace std::chrono_literals;
 
 constexpr int kPreflightFailed = 4;
 
-Json read_json(const std::filesystem::path& p) {
-  std::ifstream f(p);
-  return Json::parse(f);
-}
+using test::read_json;
 
 // Waits until `file` contains `needle`.
 bool wait_for_text(const std::filesystem::path& file, const std::string& needle,

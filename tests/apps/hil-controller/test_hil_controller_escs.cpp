@@ -28,10 +28,7 @@ using namespace std::chrono_literals;
 
 constexpr int kPreflightFailed = 4;
 
-Json read_json(const std::filesystem::path& p) {
-  std::ifstream f(p);
-  return Json::parse(f);
-}
+using test::read_json;
 
 using ::adrc::test::wait_for_line;
 

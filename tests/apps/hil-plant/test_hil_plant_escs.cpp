@@ -27,9 +27,7 @@ using namespace std::chrono_literals;
 
 constexpr double kDuration_s = 12.0;  // 7 s after the scenario's settling time of 5 s
 
-Json read_json(const std::filesystem::path& f) {
-  return Json::parse(test::read_text(f));
-}
+using test::read_json;
 
 std::vector<std::string> sets(std::vector<std::string> argv, double duration_s) {
   argv.push_back("--set");

@@ -28,20 +28,10 @@ using Json = nlohmann::json;
 
 int run(const std::vector<std::string>& argv, const std::filesystem::path& log,
         std::chrono::seconds timeout) {
-  ChildProcess p(argv, log.string());
-  const std::optional<int> code = p.wait_for(timeout);
-  if (!code) {
-    p.signal(SIGKILL);
-    p.wait_for(std::chrono::seconds(5));
-    ADD_FAILURE() << argv[0] << " did not finish within " << timeout.count() << " s";
-    return -1;
-  }
-  return *code;
+  return test::run_to_exit(argv, log, timeout);
 }
 
-Json read_json(const std::filesystem::path& f) {
-  return Json::parse(test::read_text(f));
-}
+using test::read_json;
 
 std::vector<std::string> launcher(const std::string& scenario, const std::string& iface,
                                   const std::filesystem::path& out,

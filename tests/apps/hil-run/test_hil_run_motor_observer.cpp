@@ -27,15 +27,7 @@ constexpr const char* kDuration = "15";  // s; User-Mode Linux steps slowly (doc
 
 int run(const std::vector<std::string>& argv, const std::filesystem::path& log,
         std::chrono::seconds timeout) {
-  ChildProcess p(argv, log.string());
-  const std::optional<int> code = p.wait_for(timeout);
-  if (!code) {
-    p.signal(SIGKILL);
-    p.wait_for(std::chrono::seconds(5));
-    ADD_FAILURE() << argv[0] << " did not finish within " << timeout.count() << " s";
-    return -1;
-  }
-  return *code;
+  return test::run_to_exit(argv, log, timeout);
 }
 
 Json metrics_of(const std::filesystem::path& dir) {

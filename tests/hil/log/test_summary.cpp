@@ -39,5 +39,57 @@ TEST(Summary, RejectionsAreGivenByKind) {
   EXPECT_EQ(bench_sum, 1u);
 }
 
+TEST(Summary, AnAnonymousServiceFrameIsGivenUnderItsKindAndInTheTotal) {
+  RxDispatcher rx;
+  // Given a GetNodeInfo request to node 10 from source 0 (service frames are never anonymous),
+  rx.dispatch(frame(0x18018A80u, true, {0xC0}), 0);
+  // then the summary names its kind, and the kinds add up to the total.
+  const Json d = dronecan_rejections_json(rx.dronecan_counters());
+  ASSERT_TRUE(d.contains("anonymous_service")) << d.dump();
+  EXPECT_EQ(d["anonymous_service"], 1u);
+  EXPECT_EQ(rx.dronecan_counters().rejected_frames(), 1u);
+}
+
+// Counts the fields a visitor lists: for structs of std::uint64_t counters only, a visitor that
+// lists them all gives sizeof / 8. A counter added to the struct without its line in the visitor
+// (and so missing from every summary) fails here.
+template <class T, class Visit>
+std::size_t visited(const T& t, Visit visit) {
+  std::size_t n = 0;
+  visit(t, [&n](const char*, const std::uint64_t&) { ++n; });
+  return n;
+}
+template <class T>
+std::size_t visited_counters() {
+  return visited(T{}, [](const T& c, auto&& v) { visit_counters(c, v); });
+}
+
+TEST(Summary, EveryCounterOfTheNodesAndThePlantIsInItsVisitor) {
+  EXPECT_EQ(visited_counters<ControllerNodeCounters>(), sizeof(ControllerNodeCounters) / 8);
+  EXPECT_EQ(visited_counters<ImuCheckCounters>(), sizeof(ImuCheckCounters) / 8);
+  EXPECT_EQ(visited_counters<FailsafeCounters>(), sizeof(FailsafeCounters) / 8);
+  EXPECT_EQ(visited_counters<PlantNodeCounters>(), sizeof(PlantNodeCounters) / 8);
+  EXPECT_EQ(visited_counters<plant::PlantCounters>(), sizeof(plant::PlantCounters) / 8);
+  // The decoders' rejection kinds: every counter but the bench's `decoded`, and the
+  // reassembler's frames, transfers (3), discarded, incomplete and timeout.
+  EXPECT_EQ(visited(can::bench::BenchCounters{},
+                    [](const auto& c, auto&& v) { can::bench::visit_rejections(c, v); }),
+            sizeof(can::bench::BenchCounters) / 8 - 1);
+  EXPECT_EQ(visited(can::dronecan::RxCounters{},
+                    [](const auto& c, auto&& v) { can::dronecan::visit_rejections(c, v); }),
+            sizeof(can::dronecan::RxCounters) / 8 - 7);
+}
+
+TEST(Summary, CountersJsonGivesEveryCounterUnderItsNameInOrder) {
+  ControllerNodeCounters c;
+  c.held = 3;
+  c.references_rejected = 2;
+  const Json j = counters_json(c);
+  EXPECT_EQ(j.size(), sizeof(ControllerNodeCounters) / 8);
+  EXPECT_EQ(j["held_commands"], 3u);
+  EXPECT_EQ(j["references_rejected"], 2u);
+  EXPECT_EQ(j.begin().key(), "samples");
+}
+
 }  // namespace
 }  // namespace adrc::hil

@@ -169,6 +169,23 @@ std::string read_text(const std::filesystem::path& file) {
   return s.str();
 }
 
+nlohmann::json read_json(const std::filesystem::path& file) {
+  return nlohmann::json::parse(read_text(file));
+}
+
+int run_to_exit(const std::vector<std::string>& argv, const std::filesystem::path& log,
+                std::chrono::seconds timeout) {
+  ChildProcess p(argv, log.string());
+  const std::optional<int> code = p.wait_for(timeout);
+  if (!code) {
+    p.signal(SIGKILL);
+    p.wait_for(std::chrono::seconds(5));
+    ADD_FAILURE() << argv[0] << " did not finish within " << timeout.count() << " s";
+    return -1;
+  }
+  return *code;
+}
+
 std::uint64_t realtime_now_us() {
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);

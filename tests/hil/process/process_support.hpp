@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -81,6 +82,13 @@ bool wait_until(const std::function<bool()>& done, std::chrono::milliseconds tim
 std::vector<ControllerRecord> read_controller_log(const std::filesystem::path& dir);
 std::vector<PlantRecord> read_plant_log(const std::filesystem::path& dir);
 std::string read_text(const std::filesystem::path& file);
+// A JSON file (a summary, metrics.json) parsed; throws nlohmann::json::parse_error if it is not.
+nlohmann::json read_json(const std::filesystem::path& file);
+
+// Runs argv, its stdout and stderr into `log`, to its end: its exit status. A program still
+// running after `timeout` is killed, the test fails naming it, and the result is -1.
+int run_to_exit(const std::vector<std::string>& argv, const std::filesystem::path& log,
+                std::chrono::seconds timeout);
 
 // CLOCK_REALTIME now [us], and CLOCK_REALTIME minus CLOCK_MONOTONIC [ns].
 std::uint64_t realtime_now_us();
