@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "common/monotonic_clock.hpp"
+
 namespace adrc::can {
 namespace {
 
@@ -70,10 +72,7 @@ void DronecanNode::set_node_id(std::uint8_t node_id) {
 }
 
 std::uint64_t DronecanNode::now_us() noexcept {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000 +
-         static_cast<std::uint64_t>(ts.tv_nsec) / 1000;
+  return static_cast<std::uint64_t>(monotonic_now_ns()) / 1000;
 }
 
 std::uint32_t DronecanNode::uptime_sec() const noexcept {

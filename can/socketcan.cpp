@@ -17,6 +17,7 @@
 #include "can/socketcan_codec.hpp"
 #include "common/config_error.hpp"
 #include "common/errno_text.hpp"
+#include "common/monotonic_clock.hpp"
 
 namespace adrc::can {
 
@@ -218,12 +219,6 @@ void check_interface(int fd, const std::string& iface, bool want_fd) {
       throw_kind(SocketErrorKind::fd_not_supported, iface, "checking the MTU for CAN FD");
     }
   }
-}
-
-std::int64_t monotonic_ns() noexcept {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
 }  // namespace
@@ -436,9 +431,9 @@ RecvResult Socket::receive(Frame& out, std::int64_t timeout_ns) noexcept {
   RecvResult r = read_queued(out);
   if (r.status != RecvStatus::timeout || timeout_ns <= 0) return r;
 
-  const std::int64_t deadline = monotonic_ns() + timeout_ns;
+  const std::int64_t deadline = monotonic_now_ns() + timeout_ns;
   for (;;) {  // bounded by the deadline: EINTR and spurious wake-ups only shorten the wait
-    const std::int64_t left = deadline - monotonic_ns();
+    const std::int64_t left = deadline - monotonic_now_ns();
     if (left <= 0) return r;
     const timespec ts{static_cast<time_t>(left / 1'000'000'000),
                       static_cast<long>(left % 1'000'000'000)};

@@ -4,6 +4,7 @@ add_library(plant STATIC
   cable_load.cpp
   disturbance.cpp
   disturbances.cpp
+  faults.cpp
   gust.cpp
   imu.cpp
   plant.cpp

@@ -130,7 +130,8 @@ class Plant {
   Vec3 lumped_disturbance_Nm(const Quat& q_WD, const Vec3& w_d_D, const Vec3& dw_d_D,
                              const Mat3& J_nominal, const Vec3& gamma_B_Nm) const noexcept;
 
-  // An IMU sample if one of its channels is due at the current time (see imu.hpp). RT-safe.
+  // An IMU sample if one of its channels is due at the current time (see imu.hpp), with the
+  // IMU faults of config.faults applied (none while an imu_dropout is active). RT-safe.
   std::optional<ImuSample> poll_imu() noexcept;
   // Esc mode with actuation.esc_status_rate_hz > 0: the ESCs' report if one is due at the current
   // time (instants k / rate; instants skipped by slow polling are not made up). RT-safe.
@@ -138,6 +139,8 @@ class Plant {
   // A fresh IMU measurement of the current state, whatever the rate. RT-safe.
   ImuSample sample_imu() noexcept;
   const Imu& imu() const noexcept { return imu_; }
+  // The sensor and actuator faults (config.faults) and what they did.
+  const PlantFaults& faults() const noexcept { return faults_; }
 
   const PlantCounters& counters() const noexcept { return counters_; }
   const PlantConfig& config() const noexcept { return config_; }
@@ -198,6 +201,8 @@ class Plant {
   std::array<double, 4> reaction_until_s_{};
   PlantState state_;
   TorqueBreakdown torques_;
+  PlantFaults faults_;
+  bool motor_faults_ = false;  // faults_.has_motor_faults(): checked on every stage
   PlantCounters counters_;
   Imu imu_;
   std::int64_t next_esc_status_k_ = 0;

@@ -9,6 +9,7 @@
 
 #include "plant/cable_load.hpp"
 #include "plant/disturbances.hpp"
+#include "plant/faults.hpp"
 #include "plant/gust.hpp"
 #include "plant/imu.hpp"
 #include "plant/vehicle_config.hpp"
@@ -56,6 +57,7 @@ struct PlantConfig {
   ImuConfig imu;
   InitialState initial;
   double integrator_step_s = 2.5e-4;  // largest RK4 sub-step [s], (0, 0.01]
+  std::vector<PlantFault> faults;     // sensor and actuator faults (plant/faults.hpp)
 };
 
 }  // namespace adrc::plant

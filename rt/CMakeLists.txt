@@ -1,7 +1,6 @@
 # rt: real-time support (threads, periodic and event timers, latency statistics, lock-free
 # hand-offs). Linux only (pthread, clock_nanosleep, mlockall). See docs/rt.md.
 add_library(rt STATIC
-  clock.cpp
   deadline.cpp
   event_timer.cpp
   latency_histogram.cpp

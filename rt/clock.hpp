@@ -6,14 +6,16 @@
 #include <cstdint>
 #include <ctime>
 
+#include "common/monotonic_clock.hpp"
+
 namespace adrc::rt {
 
 inline constexpr std::int64_t kNsPerUs = 1'000;
 inline constexpr std::int64_t kNsPerMs = 1'000'000;
 inline constexpr std::int64_t kNsPerSec = 1'000'000'000;
 
-// Now on CLOCK_MONOTONIC [ns]. RT-safe.
-std::int64_t monotonic_now_ns() noexcept;
+// Now on CLOCK_MONOTONIC [ns] (common/monotonic_clock.hpp: one clock for every layer). RT-safe.
+using ::adrc::monotonic_now_ns;
 
 // timespec <-> ns. For t_ns < 0 the result has tv_nsec in [0, 1e9) as POSIX requires. RT-safe.
 constexpr timespec to_timespec(std::int64_t t_ns) noexcept {

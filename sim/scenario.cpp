@@ -186,6 +186,46 @@ plant::DisturbanceConfig read_disturbance(YamlSource& src, const YAML::Node& n,
   return c;
 }
 
+// One entry of plant_faults: (plant/faults.hpp). Only the keys of its kind are known, so that
+// finish() names any other as an unknown key; the plant validates the values.
+plant::PlantFault read_plant_fault(YamlSource& src, const YAML::Node& n, const std::string& path) {
+  using K = plant::PlantFaultKind;
+  if (!n.IsMap()) src.fail(n, path, "expected a map (kind, start_s, ...), got " + describe_node(n));
+  MapReader m(src, n, path);
+  m.require({"kind", "start_s"});
+  plant::PlantFault f;
+  m.get_enum("kind", f.kind,
+             {{"imu_nan", K::imu_nan},
+              {"imu_stuck", K::imu_stuck},
+              {"imu_spike", K::imu_spike},
+              {"imu_bias", K::imu_bias},
+              {"imu_dropout", K::imu_dropout},
+              {"motor_dead", K::motor_dead},
+              {"motor_weak", K::motor_weak},
+              {"esc_reboot", K::esc_reboot}});
+  m.get("start_s", f.start_s);
+  m.get("end_s", f.end_s);
+  if (f.kind == K::imu_nan || f.kind == K::imu_spike || f.kind == K::imu_bias) {
+    m.get_enum("axis", f.axis, {{"x", 0}, {"y", 1}, {"z", 2}, {"all", -1}});
+  }
+  if (plant::is_motor_fault(f.kind)) {
+    std::uint64_t motor = 0;
+    m.get("motor", motor);
+    f.motor = motor > 3 ? 4 : static_cast<int>(motor);  // 4: out of range, named by the plant
+  }
+  if (f.kind == K::imu_spike || f.kind == K::imu_bias) {
+    m.require({"value_rad_s"});
+    m.get("value_rad_s", f.value);
+  }
+  if (f.kind == K::motor_weak) {
+    m.require({"thrust_share"});
+    m.get("thrust_share", f.value);
+  }
+  if (f.kind == K::imu_spike) m.get("period_s", f.period_s);
+  m.finish();
+  return f;
+}
+
 // ---- controller ----
 
 void read_law(MapReader m, control::BoundedLawParams& law) {
@@ -349,6 +389,11 @@ Parsed read_document(YamlSource& src, const YAML::Node& root) {
   for (std::size_t i = 0; i < entries.size(); ++i) {
     s.plant.disturbances.push_back(
         read_disturbance(src, entries[i], "disturbances[" + std::to_string(i) + "]", s.seed, i));
+  }
+  const std::vector<YAML::Node> plant_faults = doc.sequence("plant_faults");
+  for (std::size_t i = 0; i < plant_faults.size(); ++i) {
+    s.plant.faults.push_back(
+        read_plant_fault(src, plant_faults[i], "plant_faults[" + std::to_string(i) + "]"));
   }
   s.expect = read_criteria(doc);
   if (doc.has("faults")) s.faults = read_fault_plan(doc.map("faults"));

@@ -31,7 +31,12 @@ Simulation::Simulation(const ScenarioConfig& scenario)
 
 const LogRow& Simulation::step() noexcept {
   // The IMU's first instant is t = 0, so imu_ holds a real sample from the first step on.
+  const std::uint64_t dropped_before = plant_.faults().counters().imu_dropout;
   if (const auto s = plant_.poll_imu()) imu_ = *s;
+  // An imu_dropout fault (plant/faults.hpp) took this step's sample: the controller gets nothing
+  // and its commands stay as they were (on the bus: no frame, no answer); its next step catches
+  // up over the gap as after lost samples.
+  const bool no_sample = plant_.faults().counters().imu_dropout != dropped_before;
   // The ESCs' speed report (esc.Status, if the scenario has them report) corrects the
   // controller's motor model at this step.
   if (const auto s = plant_.poll_esc_status()) {
@@ -39,7 +44,8 @@ const LogRow& Simulation::step() noexcept {
       controller_.correct_motor_speed(i, s->speed_rad_s[i]);
     }
   }
-  const control::ControllerOutput& out = controller_.step(k_, imu_.q_WB, imu_.w_WB_B_rad_s);
+  const control::ControllerOutput& out =
+      no_sample ? controller_.last_output() : controller_.step(k_, imu_.q_WB, imu_.w_WB_B_rad_s);
   if (scenario_.controller.actuation == control::ActuationKind::esc) {
     plant_.set_esc_command(out.esc_raw);
   } else {

@@ -1,5 +1,6 @@
 #include "hil/log/summary.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -232,6 +233,21 @@ Json plant_summary(const RunInfo& info, const rt::RtSetupReport& report, const P
   ls["resends"] = loop.lockstep_resends;
   j["lockstep"] = ls;
   j["plant"] = counters_json(node.plant().counters());
+  const plant::PlantFaults& pf = node.plant().faults();
+  if (!pf.empty()) {
+    // The plant's sensor and actuator faults (scenario plant_faults:) and what each did.
+    Json list = Json::array();
+    for (std::size_t i = 0; i < pf.size(); ++i) {
+      const plant::PlantFault& f = pf.fault(i);
+      Json one{{"kind", plant::to_string(f.kind)},
+               {"start_s", f.start_s},
+               {"end_s", std::isfinite(f.end_s) ? Json(f.end_s) : Json(nullptr)}};
+      if (plant::is_imu_fault(f.kind)) one["samples"] = pf.hits(i);
+      if (plant::is_motor_fault(f.kind)) one["motor"] = f.motor;
+      list.push_back(one);
+    }
+    j["plant_faults"] = Json{{"faults", list}, {"counters", counters_json(pf.counters())}};
+  }
   j["bus"] = bus_json(bus, node.dispatcher(), node.sender());
   return j;
 }

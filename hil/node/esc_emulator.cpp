@@ -26,6 +26,10 @@ void EscBank::on_arming_status(std::uint8_t status, std::int64_t) noexcept {
   const bool arm = status == can::dronecan::ArmingStatus::kFullyArmed;
   for (std::size_t i = 0; i < config_.count; ++i) {
     EscState& e = escs_[i];
+    if (e.off) {
+      ++e.ignored_off;
+      continue;
+    }
     if (arm == e.armed) continue;
     e.armed = arm;
     ++(arm ? e.arms : e.disarms);
@@ -40,6 +44,10 @@ void EscBank::on_raw_command(const can::dronecan::RawCommand& cmd, std::int64_t 
   const std::size_t n = std::min<std::size_t>(config_.count, cmd.count);
   for (std::size_t i = 0; i < n; ++i) {
     EscState& e = escs_[i];
+    if (e.off) {
+      ++e.ignored_off;
+      continue;
+    }
     if (!e.armed) {
       ++e.ignored_disarmed;
       continue;
@@ -59,9 +67,24 @@ std::array<int, kMaxEscs> EscBank::output(std::int64_t now_ns) noexcept {
       e.timed_out = true;
       ++e.timeouts;
     }
-    out[i] = e.armed && !e.timed_out ? e.command_raw : 0;
+    out[i] = e.armed && !e.timed_out && !e.off ? e.command_raw : 0;
   }
   return out;
+}
+
+void EscBank::set_powered(std::size_t i, bool powered) noexcept {
+  if (i >= config_.count) return;
+  EscState& e = escs_[i];
+  if (powered == !e.off) return;
+  e.off = !powered;
+  e.command_raw = 0;
+  e.timed_out = true;
+  if (e.off) {
+    e.armed = false;
+  } else {
+    e.armed = !config_.require_arming;  // a fresh boot
+    ++e.reboots;
+  }
 }
 
 bool EscBank::any_armed() const noexcept {

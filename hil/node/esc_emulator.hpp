@@ -41,6 +41,9 @@ struct EscState {
   std::uint64_t timeouts = 0;          // times the command stream stopped
   std::uint64_t arms = 0;
   std::uint64_t disarms = 0;
+  bool off = false;                // powered off (an esc_reboot fault): no output, deaf
+  std::uint64_t reboots = 0;       // times it came back from off (disarmed, as after a boot)
+  std::uint64_t ignored_off = 0;   // commands and ArmingStatus it missed while off
 };
 
 // The counters of EscState once (not its state), with the name the summaries give them:
@@ -52,6 +55,8 @@ void visit_counters(const EscState& e, V&& v) {
   v("timeouts", e.timeouts);
   v("arms", e.arms);
   v("disarms", e.disarms);
+  v("reboots", e.reboots);
+  v("ignored_off", e.ignored_off);
 }
 
 class EscBank {
@@ -65,6 +70,11 @@ class EscBank {
   // What each ESC drives its motor with at now_ns (0..8191; 0 for ESCs beyond count), applying
   // the command timeout. RT-safe.
   std::array<int, kMaxEscs> output(std::int64_t now_ns) noexcept;
+
+  // ESC i powered (the default) or off (plant/faults.hpp esc_reboot): while off it gives 0 and
+  // hears nothing; powered again it is disarmed with no command, as after a boot, until the next
+  // ArmingStatus 255. RT-safe.
+  void set_powered(std::size_t i, bool powered) noexcept;
 
   bool any_armed() const noexcept;
   const EscState& esc(std::size_t i) const noexcept { return escs_[i < kMaxEscs ? i : 0]; }

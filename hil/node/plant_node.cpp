@@ -190,6 +190,14 @@ bool PlantNode::poll_imu(TxBatch& tx, std::uint64_t timestamp_us) noexcept {
   copy_to(b.w_WB_B_rad_s, s->w_WB_B_rad_s);
   copy_to(b.q_WB, s->q_WB);
   b.valid = true;
+  if (!s->w_WB_B_rad_s.allFinite() || !s->q_WB.allFinite()) {
+    // A NaN from the sensor (an imu_nan fault): the wire has no NaN (int16 fields), so the IMU
+    // flags the sample not valid, with its values zeroed, as a sensor driver would.
+    b.valid = false;
+    b.w_WB_B_rad_s = {};
+    b.q_WB = {1.0, 0.0, 0.0, 0.0};
+    ++counters_.imu_not_valid_sent;
+  }
   for (double w : b.w_WB_B_rad_s) b.clipped = b.clipped || std::abs(w) > bench::kRateMax_rad_s;
   const bench::ImuFrames frames = bench::encode_imu_sample(b, config_.fd, timestamp_us);
   if (frames.count == 0) {
@@ -253,6 +261,11 @@ void PlantNode::apply_command(std::int64_t now_ns) noexcept {
   }
   if (esc_mode_) {
     esc_applied_ = {};
+    if (plant_.faults().has_motor_faults()) {
+      for (std::size_t i = 0; i < config_.esc.count; ++i) {
+        escs_.set_powered(i, !plant_.faults().esc_off(i, plant_.state().t_s));
+      }
+    }
     const std::array<int, kMaxEscs> out = escs_.output(now_ns);
     for (std::size_t i = 0; i < kMaxEscs; ++i) esc_applied_[i] = out[i];
     plant_.set_esc_command(out);
@@ -332,6 +345,7 @@ void PlantNode::housekeeping(std::int64_t esc_clock_ns, std::int64_t node_clock_
     if (emulated_escs()) {
       for (std::size_t i = 0; i < config_.esc.count; ++i) {
         if (esc_nodes_[i].node_id == 0) continue;  // anonymous: allocation requests only
+        if (escs_.esc(i).off) continue;            // rebooting: silent
         dronecan_.append_from(n, bench::kNodeStatusPriority, esc_nodes_[i].node_id, tx);
         ++counters_.node_status_sent;
       }
@@ -342,6 +356,7 @@ void PlantNode::housekeeping(std::int64_t esc_clock_ns, std::int64_t node_clock_
 
 void PlantNode::send_esc_status(std::size_t esc, TxBatch& tx) noexcept {
   if (esc_nodes_[esc].node_id == 0) return;  // anonymous: not yet
+  if (escs_.esc(esc).off) return;            // rebooting (an esc_reboot fault): silent
   EscReport r;
   r.speed_rad_s = plant_.state().motor_speed_rad_s[esc];
   r.applied_raw = esc_applied_[esc];

@@ -99,6 +99,7 @@ struct PlantNodeCounters {
   std::uint64_t steps = 0;
   std::uint64_t imu_samples = 0;
   std::uint64_t imu_encode_errors = 0;
+  std::uint64_t imu_not_valid_sent = 0;  // samples the sensor gave as NaN, sent flagged not valid
   std::uint64_t torque_commands = 0;
   std::uint64_t raw_commands = 0;
   std::uint64_t arming_status = 0;
@@ -119,6 +120,7 @@ void visit_counters(const PlantNodeCounters& c, V&& v) {
   v("steps", c.steps);
   v("imu_samples", c.imu_samples);
   v("imu_encode_errors", c.imu_encode_errors);
+  v("imu_not_valid_sent", c.imu_not_valid_sent);
   v("torque_commands", c.torque_commands);
   v("raw_commands", c.raw_commands);
   v("arming_status", c.arming_status);

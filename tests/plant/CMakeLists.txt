@@ -5,6 +5,7 @@ add_executable(plant_tests
   test_config.cpp
   test_disturbances.cpp
   test_esc.cpp
+  test_faults.cpp
   test_gust.cpp
   test_imu.cpp
   test_lumped.cpp

@@ -379,7 +379,23 @@ INSTANTIATE_TEST_SUITE_P(
                 "unknown key 'lambda_Nm_s_rad'", "controller", 3},
         BadFile{"a value where a name is expected", "name: [a, b]\nduration_s: 2\n", "name",
                 "expected a single value, got a sequence", 1},
-        BadFile{"the document is a list", "- name: bad\n", "expected a map of keys", "", 1}),
+        BadFile{"the document is a list", "- name: bad\n", "expected a map of keys", "", 1},
+        // plant_faults: (plant/faults.hpp)
+        BadFile{"a plant fault of an unknown kind",
+                "name: bad\nduration_s: 2\nplant_faults:\n  - {kind: imu_melt, start_s: 1}\n",
+                "plant_faults[0].kind", "'imu_melt' is not one of: imu_nan", 4},
+        BadFile{"a key that does not belong to the fault's kind",
+                "name: bad\nduration_s: 2\nplant_faults:\n  - {kind: imu_dropout, start_s: 1, axis: x}\n",
+                "plant_faults[0]", "axis", 4},
+        BadFile{"a motor fault in torque mode",
+                "name: bad\nduration_s: 2\nplant_faults:\n  - {kind: motor_dead, start_s: 1, motor: 0}\n",
+                "plant_faults[0].kind", "motor faults need actuation.mode esc", 0},
+        BadFile{"a window that ends before it starts",
+                "name: bad\nduration_s: 2\nplant_faults:\n  - kind: imu_stuck\n    start_s: 1\n    end_s: 0.5\n",
+                "plant_faults[0].end_s", "> start_s", 0},
+        BadFile{"a bias without its value",
+                "name: bad\nduration_s: 2\nplant_faults:\n  - {kind: imu_bias, start_s: 1}\n",
+                "plant_faults[0]", "value_rad_s", 4}),
     [](const ::testing::TestParamInfo<BadFile>& info) {
       std::string name = info.param.what;
       for (char& c : name) {
@@ -439,6 +455,35 @@ TEST(Scenario, OverridesReplaceValuesSectionsAndSequenceEntries) {
   const ScenarioConfig again = parse_scenario(s.effective_yaml, "effective.yaml");
   EXPECT_EQ(again.controller.eso_gains.l2_1_s, s.controller.eso_gains.l2_1_s);
   EXPECT_EQ(again.num_steps(), s.num_steps());
+}
+
+TEST(Scenario, PlantFaultsMapOntoThePlantsFaultsAndTheEffectiveYamlKeepsThem) {
+  const ScenarioConfig s = parse_scenario(R"(
+name: faults
+duration_s: 4
+actuation: {mode: esc}
+plant_faults:
+  - {kind: imu_dropout, start_s: 1.0, end_s: 1.5}
+  - {kind: imu_bias, start_s: 2, axis: z, value_rad_s: 0.05}
+  - {kind: imu_spike, start_s: 2, end_s: 3, axis: all, value_rad_s: 1, period_s: 0.1}
+  - {kind: motor_weak, start_s: 3, motor: 2, thrust_share: 0.7}
+  - {kind: esc_reboot, start_s: 3.5, end_s: 3.8, motor: 1}
+)",
+                                          "faults.yaml");
+  ASSERT_EQ(s.plant.faults.size(), 5u);
+  EXPECT_EQ(s.plant.faults[0].kind, plant::PlantFaultKind::imu_dropout);
+  EXPECT_EQ(s.plant.faults[0].end_s, 1.5);
+  EXPECT_EQ(s.plant.faults[1].axis, 2);
+  EXPECT_TRUE(std::isinf(s.plant.faults[1].end_s));
+  EXPECT_EQ(s.plant.faults[1].value, 0.05);
+  EXPECT_EQ(s.plant.faults[2].axis, -1);
+  EXPECT_EQ(s.plant.faults[2].period_s, 0.1);
+  EXPECT_EQ(s.plant.faults[3].motor, 2);
+  EXPECT_EQ(s.plant.faults[3].value, 0.7);
+  EXPECT_EQ(s.plant.faults[4].kind, plant::PlantFaultKind::esc_reboot);
+  const ScenarioConfig again = parse_scenario(s.effective_yaml, "effective.yaml");
+  ASSERT_EQ(again.plant.faults.size(), 5u);
+  EXPECT_EQ(again.plant.faults[4].end_s, 3.8);
 }
 
 TEST(Scenario, BadOverridesAreRejectedWithTheirText) {

@@ -115,5 +115,124 @@ TEST(HilRunFaults, AnImuBlackoutTripsTheFailsafeInItsWindowAndTheControllerRearm
               m["metrics"]["q_err_v"]["norm_max"].get<double>());
 }
 
+// The first failsafe of `reason` after t0_s and the first arming after it, in seconds of the
+// plant's clock (its first step is t = 0); nullopt where there is none before the plant's end.
+struct FailsafeEpisode {
+  std::optional<double> failsafe_s;
+  std::optional<double> armed_again_s;
+};
+FailsafeEpisode episode(const Json& controller_summary, const std::vector<PlantRecord>& plant,
+                        const std::string& reason, double t0_s) {
+  FailsafeEpisode out;
+  const std::int64_t start_ns = plant.front().tick_ns;
+  const std::int64_t end_ns = plant.back().tick_ns;
+  for (const Json& e : controller_summary["failsafe"]["events"]) {
+    const auto t = e["time_ns"].get<std::int64_t>();
+    const double t_s = static_cast<double>(t - start_ns) * 1e-9;
+    if (t > end_ns || t_s < t0_s) continue;
+    if (!out.failsafe_s && e["to"] == "failsafe" && e["reason"] == reason) out.failsafe_s = t_s;
+    if (out.failsafe_s && !out.armed_again_s && e["to"] == "armed" && t_s > *out.failsafe_s) {
+      out.armed_again_s = t_s;
+    }
+  }
+  return out;
+}
+
+// hil-run of a shipped scenario on the first bus, realtime at the tests' rate, for duration_s,
+// with the given plant_faults: (a YAML sequence) and more options; it must complete (exit 0, or
+// 3: the scenario's claims may fail with the faults in it).
+void run_with_plant_faults(const std::string& scenario, const test::ScratchDir& dir,
+                           const std::string& duration_s, const std::string& faults,
+                           const std::vector<std::string>& more = {}) {
+  const std::string iface = bus_pair().first;
+  const std::string problem = adrc::test::vcan_problem(iface);
+  ASSERT_TRUE(problem.empty()) << problem << " Run it through scripts/vcan-sandbox.";
+  std::vector<std::string> argv = {HIL_RUN_EXE, test::scenario_file(scenario), "--can", iface,
+                                   "--out", (dir / "run").string(), "--mode", "realtime",
+                                   "--set", "duration_s=" + duration_s,
+                                   "--set", "plant_faults=" + faults};
+  argv.insert(argv.end(), more.begin(), more.end());
+  for (const std::string& s : test::rate_overrides()) {
+    argv.push_back("--set");
+    argv.push_back(s);
+  }
+  const int code = run(argv, dir / "hil-run.log", std::chrono::seconds(300));
+  ASSERT_TRUE(code == 0 || code == 3) << code << "\n" << test::read_text(dir / "hil-run.log");
+}
+
+// Faults of the plant (a scenario's plant_faults:, plant/faults.hpp) through hil-run on one bus:
+// an IMU that gives NaN for 0.3 s and then none for 0.5 s. Each trips its own failsafe in its
+// window (not valid samples, then silence) and the controller re-arms after each; the plant's
+// summary counts what each fault did.
+TEST(HilRunFaults, ImuNanAndDropoutOfThePlantTripTheirFailsafesAndTheControllerRearms) {
+  const test::ScratchDir dir("plant-faults-imu");
+  ASSERT_NO_FATAL_FAILURE(run_with_plant_faults(
+      "paper", dir, "9",
+      "[{kind: imu_nan, start_s: 4.0, end_s: 4.3}, {kind: imu_dropout, start_s: 6.0, end_s: 6.5}]",
+      {"--controller-arg=--imu-timeout-periods=50"}));
+  const Json p = read_json(dir / "run" / "plant-summary.json");
+  ASSERT_TRUE(p.contains("plant_faults")) << p.dump(2);
+  const Json& pc = p["plant_faults"]["counters"];
+  // 0.3 s and 0.5 s of samples at 250 Hz (fewer if the guest skipped periods).
+  EXPECT_GE(pc["imu_nan_samples"].get<std::uint64_t>(), 60u);
+  EXPECT_LE(pc["imu_nan_samples"].get<std::uint64_t>(), 76u);
+  EXPECT_GE(pc["imu_dropped_samples"].get<std::uint64_t>(), 100u);
+  EXPECT_LE(pc["imu_dropped_samples"].get<std::uint64_t>(), 126u);
+  EXPECT_EQ(p["node"]["imu_not_valid_sent"], pc["imu_nan_samples"]);
+  const Json c = read_json(dir / "run" / "controller-summary.json");
+  EXPECT_GE(c["imu"]["not_valid"].get<std::uint64_t>(), 60u) << c["imu"].dump(2);
+  const std::vector<PlantRecord> plant = test::read_plant_log(dir / "run");
+  ASSERT_FALSE(plant.empty());
+  const FailsafeEpisode nan = episode(c, plant, "imu_invalid", 3.9);
+  const FailsafeEpisode dropout = episode(c, plant, "imu_timeout", 5.9);
+  ASSERT_TRUE(nan.failsafe_s && nan.armed_again_s) << c["failsafe"].dump(2);
+  ASSERT_TRUE(dropout.failsafe_s && dropout.armed_again_s) << c["failsafe"].dump(2);
+  EXPECT_LE(*nan.failsafe_s, 4.35);
+  EXPECT_GE(*dropout.failsafe_s, 6.0);
+  EXPECT_LE(*dropout.failsafe_s, 6.5);
+  EXPECT_GE(*dropout.armed_again_s, 6.5);
+  std::printf("plant faults: imu_nan %llu samples, failsafe at %.3f s, armed again at %.3f s; "
+              "imu_dropout %llu samples, failsafe at %.3f s, armed again at %.3f s\n",
+              static_cast<unsigned long long>(pc["imu_nan_samples"].get<std::uint64_t>()),
+              *nan.failsafe_s, *nan.armed_again_s,
+              static_cast<unsigned long long>(pc["imu_dropped_samples"].get<std::uint64_t>()),
+              *dropout.failsafe_s, *dropout.armed_again_s);
+}
+
+// ESC actuation with the plant's emulated ESCs: ESC 1 reboots for 20 ms (silent, its motor
+// spinning down) and comes back disarmed, as after a power cycle, until the controller's next
+// ArmingStatus (10 Hz) arms it again; then it drives its motor again. The vehicle is not asserted
+// to survive: one motor's torque is most of Gamma_bar on this small vehicle, and 20 ms off plus up
+// to 100 ms disarmed flips it (hil-sim, without the disarmed time, survives 20 ms: max |q~_v| 0.22).
+TEST(HilRunFaults, AnEscOfThePlantThatRebootsComesBackDisarmedAndIsArmedAgain) {
+  const test::ScratchDir dir("plant-faults-esc");
+  ASSERT_NO_FATAL_FAILURE(run_with_plant_faults(
+      "paper-esc", dir, "8", "[{kind: esc_reboot, start_s: 5.0, end_s: 5.02, motor: 1}]"));
+  const Json p = read_json(dir / "run" / "plant-summary.json");
+  ASSERT_TRUE(p.contains("plant_faults")) << p.dump(2);
+  const Json& esc1 = p["escs"][1];
+  EXPECT_EQ(esc1["reboots"].get<std::uint64_t>(), 1u) << p["escs"].dump(2);
+  EXPECT_GT(esc1["arms"].get<std::uint64_t>(), p["escs"][0]["arms"].get<std::uint64_t>())
+      << "ESC 1 was armed again after its reboot: " << p["escs"].dump(2);
+  EXPECT_EQ(p["escs"][0]["reboots"].get<std::uint64_t>(), 0u);
+  // The plant's log: ESC 1 applied nothing from the reboot until it was armed again (at most
+  // one ArmingStatus period, 100 ms, and a command later), then drove its motor again.
+  const std::vector<PlantRecord> plant = test::read_plant_log(dir / "run");
+  ASSERT_FALSE(plant.empty());
+  std::optional<double> back_s;
+  for (const PlantRecord& r : plant) {
+    if (r.t_s > 5.0005 && r.t_s < 5.0195) {  // the CSV's times are rounded
+      EXPECT_EQ(r.esc_applied[1], 0) << r.t_s;
+    }
+    if (!back_s && r.t_s > 5.0195 && r.esc_applied[1] > 0) back_s = r.t_s;
+  }
+  ASSERT_TRUE(back_s) << "ESC 1 never drove its motor again";
+  EXPECT_LE(*back_s, 5.02 + 0.2);
+  const Json m = read_json(dir / "run" / "metrics.json");
+  std::printf("plant faults (esc): ESC 1 off at 5.000 s, driving again at %.3f s; max |q~_v| "
+              "after 5 s %.4f\n",
+              *back_s, m["metrics"]["q_err_v"]["norm_max"].get<double>());
+}
+
 }  // namespace
 }  // namespace adrc::hil

@@ -37,6 +37,28 @@ TEST(EscBank, IgnoresCommandsUntilArmingStatus255) {
   EXPECT_EQ(escs.output(5 * kMs), (std::array<int, 4>{1000, 2000, 3000, 4000}));
 }
 
+TEST(EscBank, AnEscPoweredOffHearsNothingAndComesBackDisarmedAsAfterABoot) {
+  EscBank escs;
+  escs.on_arming_status(255, 0);
+  escs.on_raw_command(raw({1000, 2000, 3000, 4000}), 1 * kMs);
+  // ESC 2 off (an esc_reboot fault): no output, deaf to commands and arming.
+  escs.set_powered(2, false);
+  escs.on_raw_command(raw({1000, 2000, 3000, 4000}), 2 * kMs);
+  escs.on_arming_status(255, 2 * kMs);
+  EXPECT_EQ(escs.output(3 * kMs), (std::array<int, 4>{1000, 2000, 0, 4000}));
+  EXPECT_EQ(escs.esc(2).ignored_off, 2u);
+  EXPECT_TRUE(escs.esc(2).off);
+  // Powered again: disarmed with no command until the next ArmingStatus 255.
+  escs.set_powered(2, true);
+  EXPECT_EQ(escs.esc(2).reboots, 1u);
+  EXPECT_FALSE(escs.esc(2).armed);
+  escs.on_raw_command(raw({1000, 2000, 3000, 4000}), 4 * kMs);
+  EXPECT_EQ(escs.output(4 * kMs), (std::array<int, 4>{1000, 2000, 0, 4000}));
+  escs.on_arming_status(255, 5 * kMs);
+  escs.on_raw_command(raw({1000, 2000, 3000, 4000}), 5 * kMs);
+  EXPECT_EQ(escs.output(5 * kMs), (std::array<int, 4>{1000, 2000, 3000, 4000}));
+}
+
 TEST(EscBank, GoesToZeroOneTimeoutAfterTheLastCommandOverAGridOfTimeouts) {
   for (std::int64_t timeout_ms : {1, 10, 250, 1000}) {
     EscConfig cfg;

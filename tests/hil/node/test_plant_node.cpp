@@ -136,6 +136,38 @@ TEST(PlantNode, ImuFramesCarryTheSampleInstantAsCounter) {
   }
 }
 
+TEST(PlantNode, AnImuNanFaultGoesOutAsSamplesFlaggedNotValid) {
+  for (bool fd : {false, true}) {
+    PlantNodeConfig c = test::plant_config(false, fd);
+    plant::PlantFault nan;
+    nan.kind = plant::PlantFaultKind::imu_nan;
+    nan.start_s = 0.0095;
+    nan.end_s = 0.0115;  // samples 10 and 11
+    c.plant.faults = {nan};
+    PlantNode p(c);
+    RxDispatcher rx;
+    PlantRecord rec;
+    bench::ImuPairer pairer;
+    std::vector<int> not_valid;
+    for (int k = 0; k < 20; ++k) {
+      TxBatch tx;
+      ASSERT_TRUE(p.poll_imu(tx, 0)) << k;  // sent, not dropped
+      for (const can::Frame& f : tx.view()) {
+        const RxEvent e = rx.dispatch(f, 0);
+        ASSERT_EQ(e.kind, RxEvent::Kind::bench) << k;
+        bool valid = true;
+        if (const auto* m = std::get_if<bench::ImuFd>(&e.bench)) valid = m->valid;
+        if (const auto* r = std::get_if<bench::ImuRate>(&e.bench)) valid = r->valid;
+        if (!valid) not_valid.push_back(k);
+      }
+      p.step(1e-3, rec);
+    }
+    EXPECT_EQ(not_valid, (std::vector<int>{10, 11})) << "fd " << fd;
+    EXPECT_EQ(p.counters().imu_not_valid_sent, 2u);
+    EXPECT_EQ(p.counters().imu_encode_errors, 0u);
+  }
+}
+
 // ESC actuation with static ESC node IDs (kEscNodeIdBase + i), as --static-esc-ids.
 PlantNodeConfig static_esc_config() {
   PlantNodeConfig c = test::plant_config(true);
@@ -165,6 +197,47 @@ TEST(PlantNode, HousekeepingSendsEscStatusPerEscAndNodeStatusPerNode) {
   EXPECT_EQ(node_status.size(), 5u);      // the plant and its four ESC nodes, once each
   for (const auto& [node, n] : node_status) EXPECT_EQ(n, 1) << node;
   EXPECT_EQ(rx.counters().rejected, 0u);
+}
+
+TEST(PlantNode, AnEscRebootFaultSilencesThatEscAndItComesBackDisarmed) {
+  PlantNodeConfig c = static_esc_config();
+  plant::PlantFault reboot;
+  reboot.kind = plant::PlantFaultKind::esc_reboot;
+  reboot.motor = 1;
+  reboot.start_s = 0.2;
+  reboot.end_s = 0.5;
+  c.plant.faults = {reboot};
+  PlantNode p(c);
+  DronecanSender controller(bench::kControllerNodeId);
+  dc::ArmingStatus arm;
+  arm.status = 255;
+  for (const auto& f : dronecan_frames(arm, bench::kControllerNodeId, controller)) p.on_frame(f, 0);
+  RxDispatcher rx;
+  PlantRecord rec;
+  std::array<int, 4> in_window{};
+  std::array<int, 4> outside{};
+  for (int k = 0; k < 800; ++k) {
+    const std::int64_t t = p.plant_time_ns();
+    TxBatch tx;
+    p.housekeeping(t, tx);
+    for (const can::Frame& f : tx.view()) {
+      const RxEvent e = rx.dispatch(f, static_cast<std::uint64_t>(t / 1000));
+      if (const auto* s = std::get_if<dc::EscStatus>(&e.dronecan)) {
+        ++(t >= 200 * kMs && t < 500 * kMs ? in_window : outside).at(s->esc_index);
+      }
+    }
+    p.step(1e-3, rec);
+    if (k == 300) {
+      EXPECT_TRUE(p.escs().esc(1).off);
+    }
+  }
+  EXPECT_EQ(in_window[1], 0);   // silent while off
+  EXPECT_GE(in_window[0], 14);  // the others report on (50 Hz)
+  EXPECT_GE(outside[1], 24);
+  // Back disarmed, as after a power cycle, until the controller's next ArmingStatus.
+  EXPECT_FALSE(p.escs().esc(1).armed);
+  EXPECT_TRUE(p.escs().esc(0).armed);
+  EXPECT_EQ(p.escs().esc(1).reboots, 1u);
 }
 
 // The default: the emulated ESCs start anonymous and are allocated, against the allocation
