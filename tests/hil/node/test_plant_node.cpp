@@ -147,7 +147,6 @@ TEST(PlantNode, AnImuNanFaultGoesOutAsSamplesFlaggedNotValid) {
     PlantNode p(c);
     RxDispatcher rx;
     PlantRecord rec;
-    bench::ImuPairer pairer;
     std::vector<int> not_valid;
     for (int k = 0; k < 20; ++k) {
       TxBatch tx;
