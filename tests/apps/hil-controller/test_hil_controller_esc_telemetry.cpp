@@ -17,7 +17,9 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -222,6 +224,15 @@ TEST_F(HilControllerEscTelemetry, AnEscThatStopsWhileArmedIsAnEventAndWithTheOpt
           return a;
         }(),
         (dir / "echo.out").string(), (dir / "echo.err").string());
+    // (once) hil-telemetry record: the EscStatus samples into run-esc.csv,
+    std::optional<::adrc::test::Child> record;
+    if (!failsafe) {
+      // (it stops 3 s after the controller's telemetry does)
+      std::vector<std::string> a = {HIL_TELEMETRY_EXE, "record", (dir / "run.csv").string(),
+                                    "--idle-stop", "3", "--timeout", "30"};
+      for (const std::string& d : dds_args()) a.push_back(d);
+      record.emplace(a, (dir / "record.out").string(), (dir / "record.err").string());
+    }
     ASSERT_TRUE(wait_for_text(out, "preflight: 4 ESCs report", 30s)) << test::read_text(out);
     std::this_thread::sleep_for(4s);  // armed, with every ESC reporting
     // when ESC 2 dies while armed,
@@ -240,6 +251,26 @@ TEST_F(HilControllerEscTelemetry, AnEscThatStopsWhileArmedIsAnEventAndWithTheOpt
     plant.signal(SIGTERM);
     EXPECT_EQ(plant.wait_for(10s).value_or(-1), 0) << test::read_text(dir / "plant.out");
     EXPECT_EQ(echo.wait(30s), 0) << test::read_text((dir / "echo.err").string());
+    if (record) {
+      EXPECT_EQ(record->wait(30s), 0) << test::read_text((dir / "record.err").string());
+      // every ESC's samples, from its node: vehicle_id,esc_index,seq,stamp_ns,interval_ns,node_id,...
+      std::ifstream csv(dir / "run-esc.csv");
+      std::string line;
+      ASSERT_TRUE(std::getline(csv, line)) << "run-esc.csv is empty";
+      EXPECT_EQ(line.rfind("vehicle_id,esc_index,seq,stamp_ns,interval_ns,node_id,", 0), 0u) << line;
+      std::map<int, std::size_t> recorded;
+      while (std::getline(csv, line)) {
+        std::vector<std::string> f;
+        std::stringstream ss(line);
+        for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+        ASSERT_GE(f.size(), 6u) << line;
+        const int index = std::stoi(f[1]);
+        EXPECT_EQ(std::stoi(f[5]), 40 + index) << line;
+        ++recorded[index];
+      }
+      ASSERT_EQ(recorded.size(), 4u);
+      for (int i : {0, 1, 3}) EXPECT_GT(recorded[i], 100u) << i;
+    }
 
     // The summary counts one episode of ESC 2, longer than the timeout,
     const Json s = read_json(dir / "c" / "controller-summary.json");
