@@ -39,12 +39,13 @@ bool is_imu_fault(PlantFaultKind kind) noexcept {
 
 bool is_motor_fault(PlantFaultKind kind) noexcept { return !is_imu_fault(kind); }
 
-namespace {
-
 bool uses_axis(PlantFaultKind k) noexcept {
   return k == PlantFaultKind::imu_nan || k == PlantFaultKind::imu_spike ||
          k == PlantFaultKind::imu_bias;
 }
+
+namespace {
+
 // value added to one axis of v, or to all three for axis -1.
 void add_to_axis(Vec3& v, int axis, double value) noexcept {
   if (axis < 0) {
@@ -61,7 +62,8 @@ bool uses_value(PlantFaultKind k) noexcept {
 
 }  // namespace
 
-void validate_plant_faults(const std::vector<PlantFault>& faults, bool esc_mode) {
+void validate_plant_faults(const std::vector<PlantFault>& faults, bool esc_mode,
+                           bool external_escs) {
   if (faults.size() > kMaxPlantFaults) {
     validate::fail("plant_faults", std::to_string(faults.size()) + " faults",
                    "at most " + std::to_string(kMaxPlantFaults));
@@ -87,6 +89,10 @@ void validate_plant_faults(const std::vector<PlantFault>& faults, bool esc_mode)
       if (!esc_mode) {
         validate::fail(at + "kind", kind,
                        "an IMU fault in torque mode (motor faults need actuation.mode esc)");
+      }
+      if (external_escs && f.kind == PlantFaultKind::esc_reboot) {
+        validate::fail(at + "kind", kind,
+                       "a fault of the plant's own ESCs (with external ESCs, reboot the real one)");
       }
       if (f.motor < 0 || f.motor > 3) {
         validate::fail(at + "motor", std::to_string(f.motor), "0..3");

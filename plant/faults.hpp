@@ -41,6 +41,8 @@ inline constexpr std::size_t kPlantFaultKinds = 8;
 const char* to_string(PlantFaultKind kind) noexcept;
 bool is_imu_fault(PlantFaultKind kind) noexcept;
 bool is_motor_fault(PlantFaultKind kind) noexcept;  // motor_dead, motor_weak, esc_reboot
+// imu_nan, imu_spike, imu_bias: the kinds with an `axis`. RT-safe.
+bool uses_axis(PlantFaultKind kind) noexcept;
 
 inline constexpr std::size_t kMaxPlantFaults = 32;
 
@@ -59,8 +61,10 @@ struct PlantFault {
 
 // Throws ConfigError (owner "PlantConfig", field "plant_faults[i].<key>") for a fault out of its
 // range, a key that does not belong to its kind left at a non-default value, a motor fault in
-// torque mode (`esc_mode` false), or more than kMaxPlantFaults.
-void validate_plant_faults(const std::vector<PlantFault>& faults, bool esc_mode);
+// torque mode (`esc_mode` false), an esc_reboot with external ESCs (`external_escs`: the plant
+// has no ESC of its own to reboot), or more than kMaxPlantFaults.
+void validate_plant_faults(const std::vector<PlantFault>& faults, bool esc_mode,
+                           bool external_escs);
 
 // What the faults did, per kind (samples or steps affected).
 struct PlantFaultCounters {

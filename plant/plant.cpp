@@ -109,15 +109,8 @@ Plant::Plant(const PlantConfig& config) : config_(config), imu_(config.imu) {
                    "0 (no reports) or [1, 10000] Hz");
   }
 
-  validate_plant_faults(config.faults, esc);
-  for (std::size_t i = 0; i < config.faults.size(); ++i) {
-    if (external_escs_ && config.faults[i].kind == PlantFaultKind::esc_reboot) {
-      validate::fail("plant_faults[" + std::to_string(i) + "].kind", "esc_reboot",
-                     "a fault of the plant's own ESCs (with external ESCs, reboot the real one)");
-    }
-  }
+  validate_plant_faults(config.faults, esc, external_escs_);
   faults_ = PlantFaults(config.faults);
-  motor_faults_ = faults_.has_motor_faults();
 
   if (config.disturbances.size() > kMaxDisturbances) {
     validate::fail("disturbances.size()", std::to_string(config.disturbances.size()),
@@ -343,12 +336,13 @@ void Plant::model_torque(std::size_t i, const StateVector& x) noexcept {
         dx(kMotor + i) = 0.0;
         if (t_s < reaction_until_s_[m]) accel = reaction_accel_rad_s2_[m];
       } else {
-        const double target = motor_faults_ && faults_.esc_off(m, t_s) ? 0.0 : motor_target_rad_s_[m];
+        const double target =
+            faults_.has_motor_faults() && faults_.esc_off(m, t_s) ? 0.0 : motor_target_rad_s_[m];
         accel = motor_acceleration_rad_s2(x(kMotor + i), target, v.motor);
         dx(kMotor + i) = accel;
       }
       f(i) = control::motor_thrust_from_speed(speed, v.motor);
-      if (motor_faults_) f(i) *= faults_.motor_effectiveness(m, t_s);  // thrust and drag
+      if (faults_.has_motor_faults()) f(i) *= faults_.motor_effectiveness(m, t_s);  // thrust, drag
       rotor_momentum += spin * v.rotor_inertia_kgm2 * speed;
       rotor_momentum_dot += spin * v.rotor_inertia_kgm2 * accel;
     }
@@ -451,7 +445,7 @@ void Plant::factorise(const Mat3& J_total) noexcept {
 double Plant::next_event_s(double t_s) const noexcept {
   double next = kNever;
   for (const auto& m : models_) next = std::min(next, m->next_event_s(t_s));
-  if (motor_faults_) next = std::min(next, faults_.next_motor_event_s(t_s));
+  if (faults_.has_motor_faults()) next = std::min(next, faults_.next_motor_event_s(t_s));
   return next;
 }
 

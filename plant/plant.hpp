@@ -202,7 +202,6 @@ class Plant {
   PlantState state_;
   TorqueBreakdown torques_;
   PlantFaults faults_;
-  bool motor_faults_ = false;  // faults_.has_motor_faults(): checked on every stage
   PlantCounters counters_;
   Imu imu_;
   std::int64_t next_esc_status_k_ = 0;

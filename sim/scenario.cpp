@@ -205,7 +205,7 @@ plant::PlantFault read_plant_fault(YamlSource& src, const YAML::Node& n, const s
               {"esc_reboot", K::esc_reboot}});
   m.get("start_s", f.start_s);
   m.get("end_s", f.end_s);
-  if (f.kind == K::imu_nan || f.kind == K::imu_spike || f.kind == K::imu_bias) {
+  if (plant::uses_axis(f.kind)) {
     m.get_enum("axis", f.axis, {{"x", 0}, {"y", 1}, {"z", 2}, {"all", -1}});
   }
   if (plant::is_motor_fault(f.kind)) {

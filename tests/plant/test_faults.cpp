@@ -175,6 +175,11 @@ TEST(PlantFaults, OutOfRangeOrMisplacedFaultsAreRefusedNamingTheirField) {
   motor.faults[0].motor = 4;
   expect_rejected(motor, "plant_faults[0].motor");
 
+  PlantConfig external = esc_config();
+  external.actuation.escs = EscSource::external;
+  external.faults = {fault(PlantFaultKind::esc_reboot, 1.0, 2.0)};
+  expect_rejected(external, "plant_faults[0].kind");
+
   PlantConfig start = torque_config();
   start.faults = {fault(PlantFaultKind::imu_dropout, std::nan(""), 2.0)};
   expect_rejected(start, "plant_faults[0].start_s");
